@@ -40,6 +40,17 @@ loop_min_score: 0.55
 loop_min_node_gap: 0          # skip submaps whose last node is this recent (0: search all)
 loop_min_overlap: 0.0         # >0: search a submap only if this fraction of points lands in known cells
 loop_levels: 7                # branch-and-bound depth
+loop_shrink_to_fit: true      # Cartographer's ShrinkToFit: the whole scan stays in the submap grid
+# Cartographer's global constraint search (POSE_GRAPH defaults, configuration_files/pose_graph.lua):
+# once this long has passed since the last loop closure, finished submaps beyond the local search
+# distance are matched in full (whole submap, all rotations) for this fraction of (node, submap)
+# pairs, accepted above global_localization_min_score (docs/ASSUMPTIONS.md). Off (0) by default:
+# Cartographer runs it only between trajectories not yet connected, never within one; on Intel it
+# added nothing (0-1 of ~65 searches accepted) for +25 % CPU, and in multi-room sim worlds with
+# 3.5 m range rooms matched at 90/180 deg scored 0.6-0.8. Cartographer's ratio is 0.003.
+global_sampling_ratio: 0.0
+global_constraint_search_after_n_seconds: 10.0
+global_localization_min_score: 0.6
 optimise_every_n_nodes: 90   # POSE_GRAPH.optimize_every_n_nodes (Cartographer default)
 min_nodes_between_solves: 0  # >0: also solve this many nodes after a loop closure (0: Cartographer)
 local_sigmas: [0.02, 0.02, 0.01]   # m, m, rad: node-submap and node-node local constraints

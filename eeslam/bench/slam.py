@@ -34,8 +34,14 @@ def _intel(backend: str, max_scans: int | None) -> dict[str, Any]:
     ref = read_laser_log(d / "intel_scans_corrected_abs_ts.json")
     rel_path = d / "intel.relations"
     slam = build_backend(backend)
+    cpu0 = time.process_time()
     run = run_on_log(slam, lg, spec_for_log(lg, 0.05, 35.0), max_scans=max_scans)
+    cpu_s = time.process_time() - cpu0  # wall time is noisy on a shared machine
     out = score_relations(run, read_relations(rel_path), str(rel_path), 0.01)
+    out["cpu_s"] = cpu_s
+    for k in ("n_loop_closures", "n_loop_searches", "n_global_searches", "n_global_closures"):
+        if hasattr(slam, k):
+            out[k] = int(getattr(slam, k))
     out.update(ape_vs_reference(run, np.array([r.t_s for r in ref.records]), ref.odom_array()))
     return out
 

@@ -9,7 +9,8 @@ Measured in the same run:
 * ``reference_updates_per_s``: the textbook update on the same networks and batch (default
   Adam, the actor loss back-propagated through the whole critic), CleanRL's loop;
 * ``train_steps_per_s``: env steps per second of :func:`~eeslam.agents.loop.train_loop`
-  including acting, replay and ``updates_per_step`` updates per vector step (target ≥ 300).
+  including acting, replay and one update per vector step of ``num_envs`` (target ≥ 300);
+  ``train_steps_per_s_shipped``: the same with the shipped config's ``updates_per_step``.
 
 ``ratio_vs_reference`` = ``updates_per_s / reference_updates_per_s`` (above 1 = faster).
 Writes ``results/bench/train.json`` atomically and returns the dict. The machine is shared:
@@ -42,6 +43,14 @@ def _envs(num_envs: int, max_episode_steps: int = 1000) -> Any:
     with initialize_config_dir(config_dir=str(REPO_ROOT / "conf"), version_base="1.3"):
         cfg = compose("train")
     return build_train_envs(cfg, num_envs, max_episode_steps, None)
+
+
+def _shipped_updates_per_step() -> int:
+    """``agent.train.updates_per_step`` of the shipped training config."""
+    from omegaconf import OmegaConf
+
+    cfg = OmegaConf.load(REPO_ROOT / "conf" / "agent" / "ddpg_bee.yaml")
+    return int(cfg.train.updates_per_step)
 
 
 def _filled_buffer(cfg: DdpgConfig, rng: np.random.Generator, n: int = 2048) -> ReplayBuffer:
@@ -102,11 +111,18 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
     env_sps = steps / (time.perf_counter() - t)
     envs.close()
 
-    tcfg = TrainConfig(total_env_steps=train_env_steps, num_envs=num_envs, updates_per_step=1,
-                       learning_starts=cfg.batch_size * 2, buffer_size=10_000,
-                       checkpoint_every_steps=10**9, progress=False, seed=0)
-    with tempfile.TemporaryDirectory() as tmp:
-        summary = train_loop(_envs(num_envs), cfg, tcfg, Path(tmp), resume=False)
+    loop_sps: dict[int, float] = {}
+    loop_updates = 0
+    for ups_per_step in sorted({1, _shipped_updates_per_step()}):
+        tcfg = TrainConfig(total_env_steps=train_env_steps, num_envs=num_envs,
+                           updates_per_step=ups_per_step, learning_starts=cfg.batch_size * 2,
+                           buffer_size=10_000, checkpoint_every_steps=10**9, progress=False,
+                           seed=0)
+        with tempfile.TemporaryDirectory() as tmp:
+            summary = train_loop(_envs(num_envs), cfg, tcfg, Path(tmp), resume=False)
+        loop_sps[ups_per_step] = round(float(summary["env_steps_per_s"]), 1)
+        loop_updates = max(loop_updates, int(summary["updates"]))
+    shipped = _shipped_updates_per_step()
     result = {
         "area": "train",
         "num_envs": num_envs, "updates_per_step": 1, "batch_size": cfg.batch_size,
@@ -114,8 +130,10 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
         "env_steps_per_s": round(env_sps, 1),
         "updates_per_s": round(ups, 1),
         "reference_updates_per_s": round(ref_ups, 1),
-        "train_steps_per_s": round(float(summary["env_steps_per_s"]), 1),
-        "train_updates": int(summary["updates"]),
+        "train_steps_per_s": loop_sps[1],
+        "shipped_updates_per_step": shipped,
+        "train_steps_per_s_shipped": loop_sps[shipped],
+        "train_updates": loop_updates,
         "target_train_steps_per_s": 300,
         "ratio_vs_reference": round(ups / ref_ups, 3),
         "reference": "same networks, default Adam, actor loss through the full critic (CleanRL)",

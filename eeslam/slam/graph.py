@@ -11,8 +11,14 @@ Global optimiser (§V): every trajectory node and every submap is a ``Pose2`` va
 tied to the submaps they were inserted into and to the previous node by the local SLAM poses;
 every ``loop_search_every_n_nodes``-th node is matched by branch and bound (precomputed max-pooled
 grids, Algorithm 3) against the *finished* submaps within ``loop_max_distance_m``, each sampled
-at ``loop_sampling_ratio`` and at most ``loop_max_searches_per_node`` of them; a match
-scoring at least ``loop_min_score`` becomes a robust (Huber/Cauchy) constraint. The graph is
+at ``loop_sampling_ratio`` and at most ``loop_max_searches_per_node`` of them (if
+``loop_shrink_to_fit``, only at poses that keep the scan inside the submap's grid: Cartographer's
+``ShrinkToFit``); a match scoring at least ``loop_min_score`` becomes a robust (Huber/Cauchy)
+constraint. Cartographer's
+global constraint search (``MatchFullSubmap``: the whole submap, every rotation, score at least
+``global_localization_min_score``) covers the finished submaps beyond that distance for a
+fraction ``global_sampling_ratio`` of the pairs, once ``global_constraint_search_after_n_seconds``
+have passed since the last loop closure (:mod:`eeslam.slam.constraint_builder`). The graph is
 solved with GTSAM Levenberg–Marquardt every ``optimise_every_n_nodes`` nodes and, if
 ``min_nodes_between_solves`` > 0, that many nodes after a loop closure; the pose covariance is
 the GTSAM marginal of the last solved node plus the local constraints since. The map is rendered
@@ -28,6 +34,7 @@ import numpy as np
 
 from eeslam.geometry import se2_between, se2_compose, se2_inverse, wrap_angle
 from eeslam.slam.base import SlamInput
+from eeslam.slam.constraint_builder import FixedRatioSampler, match_full_submap, match_local
 from eeslam.slam.pose_graph import PoseGraph, make_noise
 from eeslam.slam.probability_grid import ProbabilityGrid
 from eeslam.slam.scan_matching import branch_and_bound, precompute_pyramid, refine_pose
@@ -84,6 +91,10 @@ class GraphSlam:
         loop_min_node_gap: int = 0,
         loop_min_overlap: float = 0.0,
         loop_levels: int = 7,
+        loop_shrink_to_fit: bool = False,
+        global_sampling_ratio: float = 0.0,
+        global_constraint_search_after_n_seconds: float = 10.0,
+        global_localization_min_score: float = 0.6,
         optimise_every_n_nodes: int = 30,
         min_nodes_between_solves: int = 5,
         local_sigmas: tuple[float, float, float] = (0.02, 0.02, 0.01),
@@ -121,6 +132,10 @@ class GraphSlam:
         self.loop_min_gap = int(loop_min_node_gap)
         self.loop_min_overlap = float(loop_min_overlap)
         self.loop_levels = int(loop_levels)
+        self.loop_shrink = bool(loop_shrink_to_fit)
+        self.global_ratio = float(global_sampling_ratio)  # 0: no global search
+        self.global_after_s = float(global_constraint_search_after_n_seconds)
+        self.global_min_score = float(global_localization_min_score)
         self.opt_every = max(1, int(optimise_every_n_nodes))
         self.min_between = int(min_nodes_between_solves)  # <= 0: loops do not trigger solves
         self.local_sigmas = np.asarray(list(local_sigmas), dtype=np.float64)
@@ -160,7 +175,11 @@ class GraphSlam:
         self._occ: tuple[int, OccupancyGrid] | None = None
         self.n_loop_closures = 0
         self.n_loop_searches = 0
+        self.n_global_searches = 0
+        self.n_global_closures = 0
         self.n_solves = 0
+        self.global_sampler = FixedRatioSampler(self.global_ratio)
+        self.last_connection_t_s = -math.inf  # latest loop-closure node time (or the first)
 
     # ---- local SLAM -----------------------------------------------------------------------
     def _match_local(self, predicted: np.ndarray, pts: np.ndarray) -> np.ndarray:
@@ -187,7 +206,6 @@ class GraphSlam:
                            w_occ, w_t, w_r, iters, g.p_min)
 
     def _insert(self, pose: np.ndarray, hits: np.ndarray, misses: np.ndarray, node: int) -> None:
-        n_local = len(self.node_local) - 1
         if not self.active or self.active[-1].grid.n_inserted >= self.scans_per_submap // 2:
             hp, mp, pmin, pmax = self.probs
             half_m = min(self.max_range_m, self.scan_range_m + 0.5, 10.0)
@@ -204,55 +222,80 @@ class GraphSlam:
             sm.node_ids.append(node)
             rel = se2_between(sm.local_pose, pose)
             self.graph.add_between(SUBMAP_KEY0 + sm.index, node, rel, self.local_noise)
-        del n_local
         if self.active[0].grid.n_inserted >= self.scans_per_submap:
             done = self.active.pop(0)
             done.finish(self.loop_levels)
 
     # ---- global SLAM ----------------------------------------------------------------------
     def _search_loops(self, node: int) -> int:
-        pts = voxel_filter(self.node_points[node], self.loop_voxel_m)
-        if pts.shape[0] < 100:
-            pts = self.node_points[node]
+        pts = self._loop_points(node)
         node_g = self.graph.pose(node)
         max_d = min(self.loop_max_d, self.loop_max_d_frac * self.scan_range_m)
         lin_w, ang_w = self._loop_window()
         fin = self._finished_poses()
         dist = np.hypot(fin[:, 0] - node_g[0], fin[:, 1] - node_g[1])
-        cands: list[tuple[float, Submap, np.ndarray]] = []  # in submap (= age) order
-        for i in np.flatnonzero(dist <= max_d):
+        cands: list[tuple[Submap, np.ndarray]] = []  # in submap (= age) order
+        far: list[Submap] = []
+        for i in range(len(fin)):
             sm = self.submaps[i]
             if (sm.pyramid is None or node in sm.node_ids
                     or sm.node_ids[-1] > node - self.loop_min_gap):
                 continue
-            if sm.sample(self.loop_ratio):  # Cartographer: distance gate, then the sampler
-                cands.append((float(dist[i]), sm, fin[i]))
+            if dist[i] > max_d:
+                far.append(sm)
+            elif sm.sample(self.loop_ratio):  # Cartographer: distance gate, then the sampler
+                cands.append((sm, fin[i]))
         if self.loop_max_per_node > 0:
             # oldest submaps first: recent ones are already tied to the node by the local
             # constraints, the loop-closure information is in the old ones
             cands = cands[:self.loop_max_per_node]
+        w_occ, _, _, iters = self.refine_w
         found = 0
-        for _, sm, sm_g in cands:
+        for sm, sm_g in cands:
             guess = se2_compose(sm.local_pose, se2_between(sm_g, node_g))
-            g = sm.grid
-            if g.known_fraction(transform_points(guess, pts)) < self.loop_min_overlap:
+            if sm.grid.known_fraction(transform_points(guess, pts)) < self.loop_min_overlap:
                 continue  # scan mostly outside the submap: matches would slide into it
             self.n_loop_searches += 1
-            assert sm.pyramid is not None
-            m = branch_and_bound(sm.pyramid, sm.pad, g.origin_xy, g.resolution_m, pts, guess,
-                                 lin_w, ang_w, self.loop_min_score, g.p_min)
-            if m is None:
-                continue
-            w_occ, w_t, w_r, iters = self.refine_w
-            wxy = transform_points(m.pose, pts)
-            prob, origin = g.window(wxy.min(axis=0) - 0.5, wxy.max(axis=0) + 0.5)
-            fine = refine_pose(prob, origin, g.resolution_m, pts, m.pose, m.pose, w_occ, 0.0,
-                               0.0, iters, g.p_min) if iters > 0 else m.pose
-            rel = se2_between(sm.local_pose, fine)
-            self.graph.add_between(SUBMAP_KEY0 + sm.index, node, rel, self.loop_noise)
-            found += 1
+            m = match_local(sm, pts, guess, lin_w, ang_w, self.loop_min_score, w_occ, iters,
+                            self.loop_shrink)
+            if m is not None:
+                self._add_loop(sm, node, m[0])
+                found += 1
         self.n_loop_closures += found
+        return found + self._search_global(node, pts, far)
+
+    def _loop_points(self, node: int) -> np.ndarray:
+        """Loop-closure points: a ``loop_voxel_filter_m`` grid, or the finer local set if
+        that leaves fewer than 100."""
+        pts = voxel_filter(self.node_points[node], self.loop_voxel_m)
+        return pts if pts.shape[0] >= 100 else self.node_points[node]
+
+    def _search_global(self, node: int, pts: np.ndarray, far: list[Submap]) -> int:
+        """Cartographer's global constraint search (``MaybeAddGlobalConstraint``), for one
+        trajectory: once ``global_constraint_search_after_n_seconds`` have passed since the
+        last loop closure, every finished submap beyond the local search distance is matched
+        in full (whole submap, all rotations) for a fraction ``global_sampling_ratio`` of the
+        (node, submap) pairs (one sampler for the trajectory)."""
+        if (self.global_ratio <= 0.0
+                or self.node_t[node] - self.last_connection_t_s < self.global_after_s):
+            return 0
+        w_occ, _, _, iters = self.refine_w
+        found = 0
+        for sm in far:
+            if not self.global_sampler.pulse():
+                continue
+            self.n_global_searches += 1
+            m = match_full_submap(sm, pts, self.global_min_score, w_occ, iters)
+            if m is not None:
+                self._add_loop(sm, node, m[0])
+                found += 1
+        self.n_global_closures += found
         return found
+
+    def _add_loop(self, sm: Submap, node: int, pose_in_submap: np.ndarray) -> None:
+        rel = se2_between(sm.local_pose, pose_in_submap)
+        self.graph.add_between(SUBMAP_KEY0 + sm.index, node, rel, self.loop_noise)
+        self.last_connection_t_s = max(self.last_connection_t_s, self.node_t[node])
 
     def _finished_poses(self) -> np.ndarray:
         """Global poses ``(k, 3)`` of the finished submaps (``submaps[:k]``: they finish in
@@ -324,6 +367,7 @@ class GraphSlam:
         self.node_t.append(float(inp.t_s))
         self.graph.add_variable(node, se2_compose(self.global_from_local, pose))
         if node == 0:
+            self.last_connection_t_s = float(inp.t_s)  # the global search gate counts from here
             self.graph.add_prior(0, se2_compose(self.global_from_local, pose),
                                  np.array([1e-4, 1e-4, 1e-5]))
         else:

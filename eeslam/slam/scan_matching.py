@@ -111,13 +111,18 @@ def _penalty(dr, dc, w, dth, res, w_t, w_r):  # pragma: no cover
 
 
 @nb.njit(cache=True)
-def _bnb(pyr, disc, wr, min_score, fill, dths, res, w_t, w_r):  # pragma: no cover
+def _bnb(pyr, disc, bounds, min_score, fill, dths, res, w_t, w_r):  # pragma: no cover
+    """``bounds[k] = (dr_min, dr_max, dc_min, dc_max)``: the cell offsets searched at rotation
+    ``k`` (inclusive; empty when min > max)."""
     levels = pyr.shape[0]
     top = levels - 1
     step = 2**top
     n_rot = disc.shape[0]
-    nt = (2 * wr) // step + 1
-    cap = n_rot * nt * nt + 8 * levels + 16
+    cap = 8 * levels + 16
+    for k in range(n_rot):
+        n_r = max(0, (bounds[k, 1] - bounds[k, 0]) // step + 1)
+        n_c = max(0, (bounds[k, 3] - bounds[k, 2]) // step + 1)
+        cap += n_r * n_c
     sk = np.empty(cap, dtype=np.int64)
     sr = np.empty(cap, dtype=np.int64)
     sc = np.empty(cap, dtype=np.int64)
@@ -126,10 +131,8 @@ def _bnb(pyr, disc, wr, min_score, fill, dths, res, w_t, w_r):  # pragma: no cov
     # top level candidates, pushed in ascending score order (best popped first)
     m = 0
     for k in range(n_rot):
-        for a in range(nt):
-            for b in range(nt):
-                dr = -wr + a * step
-                dc = -wr + b * step
+        for dr in range(bounds[k, 0], bounds[k, 1] + 1, step):
+            for dc in range(bounds[k, 2], bounds[k, 3] + 1, step):
                 sk[m] = k
                 sr[m] = dr
                 sc[m] = dc
@@ -166,7 +169,7 @@ def _bnb(pyr, disc, wr, min_score, fill, dths, res, w_t, w_r):  # pragma: no cov
             for b in range(2):
                 dr = r0 + a * half
                 dc = c0 + b * half
-                if dr > wr or dc > wr:
+                if dr > bounds[k, 1] or dc > bounds[k, 3]:
                     continue
                 pen = _penalty(dr, dc, half, dths[k], res, w_t, w_r)
                 s = _score(pyr[h - 1], disc[k], dr, dc, fill, best / pen)
@@ -196,6 +199,7 @@ def branch_and_bound(
     points_xy: np.ndarray, initial_pose: np.ndarray, linear_window_m: float,
     angular_window_rad: float, min_score: float, p_min: float,
     translation_delta_cost_weight: float = 0.0, rotation_delta_cost_weight: float = 0.0,
+    shrink_to_fit: bool = False,
 ) -> MatchResult | None:
     """Best pose within ``±linear_window_m`` / ``±angular_window_rad`` of ``initial_pose``.
 
@@ -213,6 +217,9 @@ def branch_and_bound(
         Cartographer's real-time matcher prior: the score is multiplied by
         ``exp(-(w_t ‖Δt‖ + w_r |Δθ|)²)`` (1/m, 1/rad); the bound of a block uses its smallest
         offset, so the search stays exact. Zero for loop closure.
+    shrink_to_fit
+        Cartographer's ``SearchParameters::ShrinkToFit``: per rotation, search only the
+        offsets that keep every point inside the (unpadded) grid.
 
     Returns
     -------
@@ -229,8 +236,16 @@ def branch_and_bound(
                        float(initial_pose[1]), thetas, float(origin_xy[0]), float(origin_xy[1]),
                        float(resolution_m), int(pad))
     wr = int(math.ceil(linear_window_m / resolution_m))
+    bounds = np.tile(np.array([-wr, wr, -wr, wr], dtype=np.int64), (len(dths), 1))
+    if shrink_to_fit:
+        ny = pyramid.shape[1] - 2 * pad
+        nx = pyramid.shape[2] - 2 * pad
+        np.maximum(bounds[:, 0], pad - disc[:, :, 0].min(axis=1), out=bounds[:, 0])
+        np.minimum(bounds[:, 1], pad + ny - 1 - disc[:, :, 0].max(axis=1), out=bounds[:, 1])
+        np.maximum(bounds[:, 2], pad - disc[:, :, 1].min(axis=1), out=bounds[:, 2])
+        np.minimum(bounds[:, 3], pad + nx - 1 - disc[:, :, 1].max(axis=1), out=bounds[:, 3])
     fill = float(quantise(p_min))
-    k, dr, dc, best = _bnb(pyramid, disc, wr, float(min_score) * 255.0, fill, dths,
+    k, dr, dc, best = _bnb(pyramid, disc, bounds, float(min_score) * 255.0, fill, dths,
                            float(resolution_m), float(translation_delta_cost_weight),
                            float(rotation_delta_cost_weight))
     if k < 0:

@@ -31,8 +31,9 @@ def voxel_filter(points_xy: np.ndarray, voxel_m: float) -> np.ndarray:
     """Keep the first point of every ``voxel_m`` square cell (order preserved), ``(m, 2)``."""
     if points_xy.shape[0] == 0 or voxel_m <= 0.0:
         return points_xy
-    keys = np.floor(points_xy / voxel_m).astype(np.int64)
-    _, first = np.unique(keys, axis=0, return_index=True)
+    cells = np.floor(points_xy / voxel_m).astype(np.int64)
+    keys = (cells[:, 0] << 32) + cells[:, 1]  # one int64 per cell (|index| < 2^31)
+    _, first = np.unique(keys, return_index=True)
     return points_xy[np.sort(first)]
 
 

@@ -16,6 +16,7 @@ def test_bench_train_writes_json(tmp_path: Path) -> None:
     r = run(out=out, n_updates=10, env_seconds=0.5, train_env_steps=200)
     on_disk = json.loads(out.read_text())
     assert on_disk == r
-    for key in ("env_steps_per_s", "updates_per_s", "train_steps_per_s", "ratio_vs_reference"):
+    for key in ("env_steps_per_s", "updates_per_s", "train_steps_per_s",
+                "train_steps_per_s_shipped", "ratio_vs_reference"):
         assert r[key] > 0, key
     assert r["train_updates"] > 0
