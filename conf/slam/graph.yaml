@@ -40,7 +40,7 @@ loop_min_score: 0.55
 loop_min_node_gap: 0          # skip submaps whose last node is this recent (0: search all)
 loop_min_overlap: 0.0         # >0: search a submap only if this fraction of points lands in known cells
 loop_levels: 7                # branch-and-bound depth
-loop_shrink_to_fit: true      # Cartographer's ShrinkToFit: the whole scan stays in the submap grid
+loop_shrink_to_fit: false     # true: Cartographer's ShrinkToFit for local loop searches (2x faster; worse in the sim, ASSUMPTIONS)
 # Cartographer's global constraint search (POSE_GRAPH defaults, configuration_files/pose_graph.lua):
 # once this long has passed since the last loop closure, finished submaps beyond the local search
 # distance are matched in full (whole submap, all rotations) for this fraction of (node, submap)
