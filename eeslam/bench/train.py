@@ -111,9 +111,10 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
     env_sps = steps / (time.perf_counter() - t)
     envs.close()
 
+    shipped = _shipped_updates_per_step()
     loop_sps: dict[int, float] = {}
     loop_updates = 0
-    for ups_per_step in sorted({1, _shipped_updates_per_step()}):
+    for ups_per_step in sorted({1, shipped}):
         tcfg = TrainConfig(total_env_steps=train_env_steps, num_envs=num_envs,
                            updates_per_step=ups_per_step, learning_starts=cfg.batch_size * 2,
                            buffer_size=10_000, checkpoint_every_steps=10**9, progress=False,
@@ -122,7 +123,6 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
             summary = train_loop(_envs(num_envs), cfg, tcfg, Path(tmp), resume=False)
         loop_sps[ups_per_step] = round(float(summary["env_steps_per_s"]), 1)
         loop_updates = max(loop_updates, int(summary["updates"]))
-    shipped = _shipped_updates_per_step()
     result = {
         "area": "train",
         "num_envs": num_envs, "updates_per_step": 1, "batch_size": cfg.batch_size,
