@@ -19,7 +19,7 @@ train:
   total_env_steps: 6000000     # Table 2: T = 6e6 time steps
   wall_time_s: null            # time box of one call (s); null: none
   num_envs: 4                  # BatchActiveSlamEnv copies stepped together
-  updates_per_step: 2          # gradient updates per vector step (update-to-data 2/num_envs)
+  updates_per_step: 1          # critic updates per vector step (update-to-data 1/num_envs)
   learning_starts: 2000        # env steps of uniform random actions first
   buffer_size: 100000          # replay capacity (paper: not given)
   checkpoint_every_steps: 20000
@@ -34,7 +34,8 @@ train:
   resume: true                 # continue from <run dir>/resume.pt when it exists
   ship_dir: null               # copy policy.pt, config, log and curve here at the end
   # The shipped run DEVIATES from Table 2 (docs/ASSUMPTIONS.md, "DDPG agent and BEE reward"):
-  # Lillicrap's learning-rate order, tau 0.005, no critic L2, a pre-activation penalty. Table 2's
+  # Lillicrap's learning-rate order, tau 0.005, no critic L2, a pre-activation penalty, and TD3's
+  # clipped double-Q, delayed actor and target smoothing (Fujimoto et al. 2018). Table 2's
   # values: agent.train.preset=table2 (eeslam.agents.ddpg.TABLE2, written over the node below).
   preset: null
   ddpg:
@@ -46,6 +47,10 @@ train:
     actor_preact_l2: 1.0e-3    # lambda_z mean(z^2) on the head pre-activations (not in the paper)
     batch_size: 64
     fused_adam: true
+    twin_critic: true          # TD3 clipped double-Q (two Q heads, shared encoder); false: DDPG
+    policy_delay: 2            # TD3: actor + target updates every 2nd critic update; 1: DDPG
+    target_noise_std: 0.2      # TD3 target policy smoothing (normalised action units); 0: DDPG
+    target_noise_clip: 0.5
     net:
       n_scan: 180
       n_action: 2

@@ -48,6 +48,16 @@ class DdpgConfig:
     from ever leaving ``v = 0``); 0 = plain DDPG"""
     fused_adam: bool = True
     """use torch's fused Adam kernel (about 2× faster on CPU than the default)"""
+    twin_critic: bool = False
+    """clipped double-Q (Fujimoto et al. 2018, TD3): two critics, the target uses their minimum;
+    not in the paper; False = DDPG's single critic"""
+    policy_delay: int = 1
+    """actor step and target soft updates once every this many critic steps (TD3: 2; DDPG: 1)"""
+    target_noise_std: float = 0.0
+    """target policy smoothing (TD3): Gaussian noise on ``μ'(s')`` in normalised action units,
+    clipped to ``±target_noise_clip`` and then to the action bounds; 0 = DDPG"""
+    target_noise_clip: float = 0.5
+    """bound of the target smoothing noise"""
     net: NetConfig = field(default_factory=NetConfig)
     """network sizes"""
 
@@ -55,8 +65,11 @@ class DdpgConfig:
 #: Table 2's DDPG values (``agent.train.preset=table2`` puts them over ``agent.train.ddpg``).
 TABLE2: dict[str, float] = {
     "actor_lr": 1e-3, "critic_lr": 1e-4, "critic_l2": 1e-2, "gamma": 0.99, "tau": 1e-3,
-    "batch_size": 64, "actor_preact_l2": 0.0,
+    "batch_size": 64, "actor_preact_l2": 0.0, "twin_critic": 0.0, "policy_delay": 1.0,
+    "target_noise_std": 0.0,
 }
+#: The action bounds (v ∈ [0, 1], ω ∈ [−1, 1]).
+ACTION_LOW, ACTION_HIGH = (0.0, -1.0), (1.0, 1.0)
 
 
 def soft_update(target: nn.Module, online: nn.Module, tau: float) -> None:
@@ -64,8 +77,7 @@ def soft_update(target: nn.Module, online: nn.Module, tau: float) -> None:
     with torch.no_grad():
         t_params: list[torch.Tensor] = list(target.parameters())
         o_params: list[torch.Tensor] = list(online.parameters())
-        torch._foreach_mul_(t_params, 1.0 - tau)
-        torch._foreach_add_(t_params, o_params, alpha=tau)
+        torch._foreach_lerp_(t_params, o_params, tau)
 
 
 def td_target(
@@ -91,18 +103,23 @@ class Ddpg:
     """
 
     def __init__(self, cfg: DdpgConfig, seed: int = 0) -> None:
+        if cfg.policy_delay < 1:
+            raise ValueError(f"policy_delay must be >= 1, got {cfg.policy_delay}")
         self.cfg = cfg
         torch.manual_seed(seed)
         self.actor = Actor(cfg.net)
-        self.critic = Critic(cfg.net)
+        self.critic = Critic(cfg.net, n_q=2 if cfg.twin_critic else 1)
         self.actor_target = copy.deepcopy(self.actor)
         self.critic_target = copy.deepcopy(self.critic)
         for p in (*self.actor_target.parameters(), *self.critic_target.parameters()):
             p.requires_grad_(False)
-        self.actor_opt = _adam(list(self.actor.parameters()), cfg.actor_lr, 0.0, cfg.fused_adam)
-        self.critic_opt = _adam(
-            list(self.critic.parameters()), cfg.critic_lr, cfg.critic_l2, cfg.fused_adam
-        )
+        self._actor_params = list(self.actor.parameters())
+        self._critic_params = list(self.critic.parameters())
+        self.actor_opt = _adam(self._actor_params, cfg.actor_lr, 0.0, cfg.fused_adam)
+        self.critic_opt = _adam(self._critic_params, cfg.critic_lr, cfg.critic_l2, cfg.fused_adam)
+        self.noise_gen = torch.Generator().manual_seed(seed + 1)
+        self._low = torch.tensor(ACTION_LOW)
+        self._high = torch.tensor(ACTION_HIGH)
         self.n_updates = 0
 
     @torch.no_grad()
@@ -111,44 +128,52 @@ class Ddpg:
         t = {k: torch.from_numpy(np.ascontiguousarray(v, dtype=np.float32)) for k, v in obs.items()}
         return self.actor(t).numpy()
 
-    def update(self, batch: dict) -> dict[str, float]:
-        """One critic step, one actor step and the soft target update; returns the losses."""
-        obs, next_obs = batch["obs"], batch["next_obs"]
-        with torch.no_grad():
-            q_next = self.critic_target(next_obs, self.actor_target(next_obs))
-            y = td_target(batch["rewards"], batch["terminated"], q_next, self.cfg.gamma)
-        q = self.critic(obs, batch["actions"])
-        critic_loss = F.mse_loss(q, y)
-        self.critic_opt.zero_grad(set_to_none=True)
-        critic_loss.backward()
-        self.critic_opt.step()
+    @torch.no_grad()
+    def target_q(self, next_obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        """``Q'(s', ã)`` with ``ã = μ'(s')`` (+ clipped smoothing noise), the minimum over the
+        target critics when there are two."""
+        a_next = self.actor_target(next_obs)
+        if self.cfg.target_noise_std > 0.0:
+            eps = torch.randn(a_next.shape, generator=self.noise_gen) * self.cfg.target_noise_std
+            eps = eps.clamp_(-self.cfg.target_noise_clip, self.cfg.target_noise_clip)
+            a_next = torch.maximum(torch.minimum(a_next + eps, self._high), self._low)
+        qs = self.critic_target.all_q(self.critic_target.encoder(next_obs), a_next)
+        return qs[0] if len(qs) == 1 else torch.minimum(qs[0], qs[1])
 
-        # The actor's gradient reaches Q only through the action: the critic's state features
-        # need no graph, and the critic's weights no gradient (same loss, less work).
-        with torch.no_grad():
-            features = self.critic.encoder(obs)
-        self._critic_head_grad(False)
+    def update(self, batch: dict) -> dict[str, float]:
+        """One critic step and, every ``policy_delay``-th call, one actor step and the soft
+        target updates; returns the losses.
+
+        The actor's gradient is taken at the same critic parameters as the critic's
+        (simultaneous steps, as OpenAI Baselines' DDPG does): the critic's state features of
+        ``s`` are computed once, and the actor's gradient reaches ``Q`` only through the action.
+        """
+        obs, actions = batch["obs"], batch["actions"]
+        y = td_target(batch["rewards"], batch["terminated"], self.target_q(batch["next_obs"]),
+                      self.cfg.gamma)
+        features = self.critic.encoder(obs)
+        qs = self.critic.all_q(features, actions)
+        critic_loss = sum((F.mse_loss(q_i, y) for q_i in qs[1:]), F.mse_loss(qs[0], y))
+        q = qs[0]
+        self.critic_opt.zero_grad(set_to_none=True)
+        critic_loss.backward(inputs=self._critic_params)
+        self.n_updates += 1
+        out = {"losses/critic": float(critic_loss.detach()), "losses/q_mean": float(q.detach().mean())}
+        if self.n_updates % self.cfg.policy_delay != 0:
+            self.critic_opt.step()
+            return out
         z = self.actor.preactivations(obs)
-        actor_loss = -self.critic.q_from_features(features, self.actor.squash(z)).mean()
+        actor_loss = -self.critic.q_from_features(features.detach(), self.actor.squash(z)).mean()
         if self.cfg.actor_preact_l2 > 0.0:
             actor_loss = actor_loss + self.cfg.actor_preact_l2 * z.square().mean()
         self.actor_opt.zero_grad(set_to_none=True)
-        actor_loss.backward()
+        actor_loss.backward(inputs=self._actor_params)
+        self.critic_opt.step()
         self.actor_opt.step()
-        self._critic_head_grad(True)
-
         soft_update(self.critic_target, self.critic, self.cfg.tau)
         soft_update(self.actor_target, self.actor, self.cfg.tau)
-        self.n_updates += 1
-        return {
-            "losses/critic": float(critic_loss.detach()),
-            "losses/actor": float(actor_loss.detach()),
-            "losses/q_mean": float(q.detach().mean()),
-        }
-
-    def _critic_head_grad(self, flag: bool) -> None:
-        for p in (*self.critic.body.parameters(), *self.critic.head.parameters()):
-            p.requires_grad_(flag)
+        out["losses/actor"] = float(actor_loss.detach())
+        return out
 
     def state_dict(self) -> dict[str, object]:
         """Everything needed to resume training."""
@@ -157,7 +182,7 @@ class Ddpg:
             "actor_target": self.actor_target.state_dict(),
             "critic_target": self.critic_target.state_dict(),
             "actor_opt": self.actor_opt.state_dict(), "critic_opt": self.critic_opt.state_dict(),
-            "n_updates": self.n_updates,
+            "noise_gen": self.noise_gen.get_state(), "n_updates": self.n_updates,
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -165,6 +190,7 @@ class Ddpg:
         self.critic.load_state_dict(state["critic"])
         self.actor_target.load_state_dict(state["actor_target"])
         self.critic_target.load_state_dict(state["critic_target"])
+        self.noise_gen.set_state(state["noise_gen"])
         self.actor_opt.load_state_dict(state["actor_opt"])
         self.critic_opt.load_state_dict(state["critic_opt"])
         self.n_updates = int(state["n_updates"])

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 
@@ -83,7 +84,9 @@ class PatchConv(nn.Module):
 
     Input (B, H, W, C_in) with H, W divisible by ``k``; output (B, H/k, W/k, C_out). Identical
     to ``nn.Conv2d(C_in, C_out, k, stride=k)`` with the weight laid out as
-    ``lin.weight.view(C_out, C_in, k, k)``.
+    ``lin.weight.view(C_out, C_in, k, k)``. The patches are gathered pixel-major (``k, k, C_in``,
+    channels innermost, so the copy moves runs of ``C_in`` values) and the small weight is
+    permuted to match on every call; the stored layout stays Conv2d's.
     """
 
     def __init__(self, c_in: int, c_out: int, k: int) -> None:
@@ -94,8 +97,9 @@ class PatchConv(nn.Module):
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         b, h, w, c = x.shape
         k = self.k
-        x = x.reshape(b, h // k, k, w // k, k, c).permute(0, 1, 3, 5, 2, 4)
-        return self.lin(x.reshape(b, h // k, w // k, c * k * k))
+        x = x.reshape(b, h // k, k, w // k, k, c).transpose(2, 3)
+        weight = self.lin.weight.view(-1, c, k, k).permute(0, 2, 3, 1).reshape(-1, k * k * c)
+        return F.linear(x.reshape(b, h // k, w // k, k * k * c), weight, self.lin.bias)
 
 
 class StateEncoder(nn.Module):
@@ -151,21 +155,32 @@ class Actor(nn.Module):
 
 
 class Critic(nn.Module):
-    """``Q(s, a)``: returns (B,) values; the action joins after the state encoder."""
+    """``Q(s, a)``: returns (B,) values; the action joins after the state encoder.
 
-    def __init__(self, cfg: NetConfig) -> None:
+    ``n_q = 2`` gives the twin critic of clipped double-Q learning: two bodies and heads on one
+    shared state encoder (as DrQ-v2 shares its image encoder between the two Q heads);
+    :meth:`forward` and :meth:`q_from_features` return the first, :meth:`all_q` every one.
+    """
+
+    def __init__(self, cfg: NetConfig, n_q: int = 1) -> None:
         super().__init__()
         self.encoder = StateEncoder(cfg)
-        self.body = nn.Sequential(
+        self.bodies = nn.ModuleList(nn.Sequential(
             nn.Linear(self.encoder.out_features + cfg.n_action, cfg.hidden), nn.ReLU(),
             nn.Linear(cfg.hidden, cfg.hidden), nn.ReLU(),
-        )
-        self.head = nn.Linear(cfg.hidden, 1)
-        _init_last(self.head)
+        ) for _ in range(n_q))
+        self.heads = nn.ModuleList(nn.Linear(cfg.hidden, 1) for _ in range(n_q))
+        for head in self.heads:
+            _init_last(head)
 
     def forward(self, obs: dict[str, torch.Tensor], action: torch.Tensor) -> torch.Tensor:
         return self.q_from_features(self.encoder(obs), action)
 
     def q_from_features(self, features: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
-        """``Q`` from precomputed state features (B, F) and actions (B, 2)."""
-        return self.head(self.body(torch.cat([features, action], dim=-1))).squeeze(-1)
+        """The first ``Q`` from precomputed state features (B, F) and actions (B, 2)."""
+        return self.heads[0](self.bodies[0](torch.cat([features, action], dim=-1))).squeeze(-1)
+
+    def all_q(self, features: torch.Tensor, action: torch.Tensor) -> list[torch.Tensor]:
+        """Every head's ``Q`` (B,) from state features and actions."""
+        x = torch.cat([features, action], dim=-1)
+        return [h(b(x)).squeeze(-1) for b, h in zip(self.bodies, self.heads)]

@@ -4,10 +4,11 @@ Measured in the same run:
 
 * ``env_steps_per_s``: :class:`~eeslam.env.vector.BatchActiveSlamEnv` (``num_envs`` copies,
   oracle mapping, BEE reward) under uniform random actions;
-* ``updates_per_s``: :meth:`~eeslam.agents.ddpg.Ddpg.update` (batch 64, fused Adam, the critic's
-  state features computed without a graph in the actor step);
-* ``reference_updates_per_s``: the textbook update on the same networks and batch (default
-  Adam, the actor loss back-propagated through the whole critic), CleanRL's loop;
+* ``updates_per_s``: :meth:`~eeslam.agents.ddpg.Ddpg.update` with the shipped DDPG settings
+  (batch 64, fused Adam, the critic's state features shared by the critic and actor steps);
+* ``reference_updates_per_s``: the textbook update on the same networks, settings and batch
+  (default Adam, full forward passes, the actor loss back-propagated through the whole critic),
+  CleanRL's loop;
 * ``train_steps_per_s``: env steps per second of :func:`~eeslam.agents.loop.train_loop`
   including acting, replay and one update per vector step of ``num_envs`` (target ≥ 300);
   ``train_steps_per_s_shipped``: the same with the shipped config's ``updates_per_step``.
@@ -22,6 +23,7 @@ from __future__ import annotations
 import os
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +31,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from eeslam.agents.ddpg import Ddpg, DdpgConfig
+from eeslam.agents.ddpg import Ddpg, DdpgConfig, config_from_dict
 from eeslam.agents.loop import TrainConfig, train_loop
 from eeslam.agents.replay import ReplayBuffer
 from eeslam.paths import REPO_ROOT
@@ -45,12 +47,14 @@ def _envs(num_envs: int, max_episode_steps: int = 1000) -> Any:
     return build_train_envs(cfg, num_envs, max_episode_steps, None)
 
 
-def _shipped_updates_per_step() -> int:
-    """``agent.train.updates_per_step`` of the shipped training config."""
+def _shipped() -> tuple[DdpgConfig, int]:
+    """The shipped training config's DDPG settings and ``updates_per_step``."""
     from omegaconf import OmegaConf
 
     cfg = OmegaConf.load(REPO_ROOT / "conf" / "agent" / "ddpg_bee.yaml")
-    return int(cfg.train.updates_per_step)
+    ddpg = OmegaConf.to_container(cfg.train.ddpg, resolve=True)
+    assert isinstance(ddpg, dict)
+    return config_from_dict(ddpg), int(cfg.train.updates_per_step)
 
 
 def _filled_buffer(cfg: DdpgConfig, rng: np.random.Generator, n: int = 2048) -> ReplayBuffer:
@@ -63,21 +67,34 @@ def _filled_buffer(cfg: DdpgConfig, rng: np.random.Generator, n: int = 2048) -> 
 
 
 def _reference_update(agent: Ddpg, batch: dict) -> None:
-    """CleanRL's DDPG update (critic step, actor step through the full critic, soft update)."""
+    """The textbook update (CleanRL's ddpg/td3_continuous_action): full forward passes for the
+    target, the critic loss and the actor loss (through the whole critic), default Adam, a
+    per-parameter soft update."""
+    cfg, critic = agent.cfg, agent.critic
     with torch.no_grad():
-        q_next = agent.critic_target(batch["next_obs"], agent.actor_target(batch["next_obs"]))
-        y = batch["rewards"] + agent.cfg.gamma * (1 - batch["terminated"]) * q_next
-    loss = F.mse_loss(agent.critic(batch["obs"], batch["actions"]), y)
+        a_next = agent.actor_target(batch["next_obs"])
+        if cfg.target_noise_std > 0.0:
+            eps = (torch.randn_like(a_next) * cfg.target_noise_std).clamp(
+                -cfg.target_noise_clip, cfg.target_noise_clip)
+            a_next = torch.max(torch.min(a_next + eps, agent._high), agent._low)
+        qs_next = agent.critic_target.all_q(agent.critic_target.encoder(batch["next_obs"]), a_next)
+        q_next = torch.stack(qs_next).min(dim=0).values
+        y = batch["rewards"] + cfg.gamma * (1 - batch["terminated"]) * q_next
+    qs = critic.all_q(critic.encoder(batch["obs"]), batch["actions"])
+    loss = sum(F.mse_loss(q, y) for q in qs)
     agent.critic_opt.zero_grad()
-    loss.backward()
+    loss.backward()  # type: ignore[union-attr]
     agent.critic_opt.step()
-    actor_loss = -agent.critic(batch["obs"], agent.actor(batch["obs"])).mean()
+    agent.n_updates += 1
+    if agent.n_updates % cfg.policy_delay:
+        return
+    actor_loss = -critic(batch["obs"], agent.actor(batch["obs"])).mean()
     agent.actor_opt.zero_grad()
     actor_loss.backward()
     agent.actor_opt.step()
-    for tgt, src in ((agent.critic_target, agent.critic), (agent.actor_target, agent.actor)):
+    for tgt, src in ((agent.critic_target, critic), (agent.actor_target, agent.actor)):
         for tp, p in zip(tgt.parameters(), src.parameters()):
-            tp.data.copy_(agent.cfg.tau * p.data + (1 - agent.cfg.tau) * tp.data)
+            tp.data.copy_(cfg.tau * p.data + (1 - cfg.tau) * tp.data)
 
 
 def _rate(fn: Any, n: int) -> float:
@@ -94,10 +111,10 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
     """Measure and write ``results/bench/train.json``; returns the dict."""
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
-    cfg = DdpgConfig()
+    cfg, shipped = _shipped()
     rb = _filled_buffer(cfg, rng)
     ours = Ddpg(cfg, seed=0)
-    ref = Ddpg(DdpgConfig(fused_adam=False), seed=0)
+    ref = Ddpg(replace(cfg, fused_adam=False), seed=0)
     ups = _rate(lambda: ours.update(rb.sample(cfg.batch_size, rng)), n_updates)
     ref_ups = _rate(lambda: _reference_update(ref, rb.sample(cfg.batch_size, rng)), n_updates)
 
@@ -111,7 +128,6 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
     env_sps = steps / (time.perf_counter() - t)
     envs.close()
 
-    shipped = _shipped_updates_per_step()
     loop_sps: dict[int, float] = {}
     loop_updates = 0
     for ups_per_step in sorted({1, shipped}):
@@ -126,6 +142,7 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
     result = {
         "area": "train",
         "num_envs": num_envs, "updates_per_step": 1, "batch_size": cfg.batch_size,
+        "twin_critic": cfg.twin_critic, "policy_delay": cfg.policy_delay,
         "torch_threads": torch.get_num_threads(),
         "env_steps_per_s": round(env_sps, 1),
         "updates_per_s": round(ups, 1),
@@ -136,7 +153,8 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
         "train_updates": loop_updates,
         "target_train_steps_per_s": 300,
         "ratio_vs_reference": round(ups / ref_ups, 3),
-        "reference": "same networks, default Adam, actor loss through the full critic (CleanRL)",
+        "reference": "same networks and settings, CleanRL's textbook update (full forward passes, "
+                     "default Adam, actor loss through the full critic, per-parameter soft update)",
         "load_avg_1min": round(os.getloadavg()[0], 2),
     }
     from eeslam.atomic import atomic_write_json

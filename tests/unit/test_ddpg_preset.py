@@ -37,7 +37,9 @@ def test_shipped_ddpg_deviates_and_table2_preset_restores_the_paper() -> None:
     assert table2_deviations(paper) == {}
     assert table2_deviations(shipped)["tau"] == {"used": 0.005, "table2": 0.001}
     assert set(table2_deviations(shipped)) == {"actor_lr", "critic_lr", "critic_l2", "tau",
-                                               "actor_preact_l2"}
+                                               "actor_preact_l2", "twin_critic", "policy_delay",
+                                               "target_noise_std"}
+    assert (paper.twin_critic, paper.policy_delay, paper.target_noise_std) == (False, 1, 0.0)
     with pytest.raises(EeslamInputError, match="preset"):
         configs_of(_cfg("agent.train.preset=bogus"))
 
