@@ -158,7 +158,8 @@ class Ddpg:
         self.critic_opt.zero_grad(set_to_none=True)
         critic_loss.backward(inputs=self._critic_params)
         self.n_updates += 1
-        out = {"losses/critic": float(critic_loss.detach()), "losses/q_mean": float(q.detach().mean())}
+        out = {"losses/critic": float(critic_loss.detach()),
+               "losses/q_mean": float(q.detach().mean())}
         if self.n_updates % self.cfg.policy_delay != 0:
             self.critic_opt.step()
             return out
