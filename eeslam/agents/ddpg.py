@@ -7,8 +7,12 @@ target networks ``θ' ← τ θ + (1 − τ) θ'``.
 Table 2 prints the learning rates the other way round from Lillicrap et al. (actor 10⁻³, critic
 10⁻⁴, versus actor 10⁻⁴, critic 10⁻³); both are config values and the dataclass defaults follow
 the paper (:data:`TABLE2`, ``agent.train.preset=table2``). The shipped configuration
-(``conf/agent/ddpg_bee.yaml``) deviates: Lillicrap's learning rates, τ = 0.005, no critic L2 and
-a small penalty on the actor heads' pre-activations (docs/ASSUMPTIONS.md).
+(``conf/agent/ddpg_bee.yaml``) deviates: Lillicrap's learning rates, τ = 0.005, no critic L2, a
+small penalty on the actor heads' pre-activations, and the three changes of TD3 (Fujimoto et
+al., ICML 2018), each a switch that is off by default: clipped double-Q (``twin_critic``: ``y``
+uses the minimum of two target Q heads), delayed policy updates (``policy_delay``: the actor and
+the targets move every k-th critic step) and target policy smoothing (``target_noise_std``,
+``target_noise_clip``) (docs/ASSUMPTIONS.md).
 The L2 regularisation 10⁻² of the critic is Adam's (coupled) ``weight_decay``, i.e. the gradient
 of ``(λ/2)‖θ_Q‖²`` added to the critic's gradient, over all critic parameters.
 """
@@ -74,10 +78,13 @@ ACTION_LOW, ACTION_HIGH = (0.0, -1.0), (1.0, 1.0)
 
 def soft_update(target: nn.Module, online: nn.Module, tau: float) -> None:
     """``θ' ← τ θ + (1 − τ) θ'`` in place on ``target``'s parameters."""
+    polyak(list(target.parameters()), list(online.parameters()), tau)
+
+
+def polyak(targets: list[torch.Tensor], onlines: list[torch.Tensor], tau: float) -> None:
+    """:func:`soft_update` on parameter lists (one foreach kernel)."""
     with torch.no_grad():
-        t_params: list[torch.Tensor] = list(target.parameters())
-        o_params: list[torch.Tensor] = list(online.parameters())
-        torch._foreach_lerp_(t_params, o_params, tau)
+        torch._foreach_lerp_(targets, onlines, tau)
 
 
 def td_target(
@@ -115,6 +122,8 @@ class Ddpg:
             p.requires_grad_(False)
         self._actor_params = list(self.actor.parameters())
         self._critic_params = list(self.critic.parameters())
+        self._targets = ((list(self.critic_target.parameters()), self._critic_params),
+                         (list(self.actor_target.parameters()), self._actor_params))
         self.actor_opt = _adam(self._actor_params, cfg.actor_lr, 0.0, cfg.fused_adam)
         self.critic_opt = _adam(self._critic_params, cfg.critic_lr, cfg.critic_l2, cfg.fused_adam)
         self.noise_gen = torch.Generator().manual_seed(seed + 1)
@@ -171,8 +180,8 @@ class Ddpg:
         actor_loss.backward(inputs=self._actor_params)
         self.critic_opt.step()
         self.actor_opt.step()
-        soft_update(self.critic_target, self.critic, self.cfg.tau)
-        soft_update(self.actor_target, self.actor, self.cfg.tau)
+        for target, online in self._targets:
+            polyak(target, online, self.cfg.tau)
         out["losses/actor"] = float(actor_loss.detach())
         return out
 

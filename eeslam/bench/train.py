@@ -110,6 +110,7 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
         env_seconds: float = 3.0, train_env_steps: int = 1200) -> dict[str, Any]:
     """Measure and write ``results/bench/train.json``; returns the dict."""
     torch.set_num_threads(1)
+    torch.set_flush_denormal(True)    # as train_loop does
     rng = np.random.default_rng(0)
     cfg, shipped = _shipped()
     rb = _filled_buffer(cfg, rng)
