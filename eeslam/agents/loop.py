@@ -34,6 +34,7 @@ from eeslam.agents.ddpg import Ddpg, DdpgConfig
 from eeslam.agents.networks import preprocess_obs
 from eeslam.agents.noise import OUNoise
 from eeslam.agents.replay import ReplayBuffer
+from eeslam.errors import EeslamInputError
 
 log = logging.getLogger(__name__)
 
@@ -160,8 +161,12 @@ def _restore(path: Path, agent: Ddpg, rb: ReplayBuffer, rngs: dict[str, np.rando
     """Load ``resume.pt`` into the agent, replay, RNGs and noise; returns the (unpickled)
     environments, their current observation and the loop state."""
     saved = load_resume(path)
-    agent.load_state_dict(saved["agent"])
-    rb.load_state_dict(saved["replay"])
+    try:
+        agent.load_state_dict(saved["agent"])
+        rb.load_state_dict(saved["replay"])
+    except (KeyError, RuntimeError, ValueError) as exc:
+        raise EeslamInputError(path, "agent", "does not fit this run's networks or replay (written "
+                               f"with other settings or an older eeslam?): {exc}") from exc
     for name, g in rngs.items():
         g.bit_generator.state = saved["rng"][name]
     noise.state[:] = saved["noise"]

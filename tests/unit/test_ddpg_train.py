@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -15,10 +16,12 @@ from eeslam.agents.loop import TrainConfig, episode_end, final_observation, trai
 from eeslam.agents.networks import NetConfig
 from eeslam.agents.plots import plot_collision_rate, window_collision_rate
 from eeslam.agents.toy_env import ToyVecEnv
+from eeslam.errors import EeslamInputError
 
 torch.set_num_threads(1)
 SMALL = DdpgConfig(net=NetConfig(hidden=32, map_features=16, conv_channels=(4, 8)),
                    tau=0.02, actor_lr=1e-3, critic_lr=1e-3)
+SMALL_TD3 = replace(SMALL, twin_critic=True, policy_delay=2, target_noise_std=0.2)
 
 
 def _tcfg(**kw: object) -> TrainConfig:
@@ -58,11 +61,12 @@ def test_truncated_transitions_are_stored_as_non_terminal_with_final_obs(tmp_pat
     assert (df["termination"] == "step_limit").all() and (df["length"] == 5).all()
 
 
-def test_resume_reproduces_the_uninterrupted_run(tmp_path: Path) -> None:
-    full = train_loop(ToyVecEnv(2, room_m=3.0), SMALL, _tcfg(), tmp_path / "a")
-    part = train_loop(ToyVecEnv(2, room_m=3.0), SMALL, _tcfg(), tmp_path / "b", stop_at_step=120)
+@pytest.mark.parametrize("cfg", [SMALL, SMALL_TD3], ids=["ddpg", "td3"])
+def test_resume_reproduces_the_uninterrupted_run(tmp_path: Path, cfg: DdpgConfig) -> None:
+    full = train_loop(ToyVecEnv(2, room_m=3.0), cfg, _tcfg(), tmp_path / "a")
+    part = train_loop(ToyVecEnv(2, room_m=3.0), cfg, _tcfg(), tmp_path / "b", stop_at_step=120)
     assert part["global_step"] == 120 and not part["finished"]
-    rest = train_loop(ToyVecEnv(2, room_m=3.0), SMALL, _tcfg(), tmp_path / "b")
+    rest = train_loop(ToyVecEnv(2, room_m=3.0), cfg, _tcfg(), tmp_path / "b")
     assert rest["finished"] and rest["global_step"] == full["global_step"] == 240
     a = pd.read_csv(tmp_path / "a" / "train_log.csv").drop(columns="wall_s")
     b = pd.read_csv(tmp_path / "b" / "train_log.csv").drop(columns="wall_s")
@@ -76,14 +80,21 @@ def test_resume_reproduces_the_uninterrupted_run(tmp_path: Path) -> None:
     assert png.stat().st_size > 1000
 
 
+def test_resume_with_other_networks_is_a_clear_error(tmp_path: Path) -> None:
+    train_loop(ToyVecEnv(2, room_m=3.0), SMALL, _tcfg(), tmp_path / "a", stop_at_step=80)
+    with pytest.raises(EeslamInputError, match="resume.pt.*agent"):
+        train_loop(ToyVecEnv(2, room_m=3.0), SMALL_TD3, _tcfg(), tmp_path / "a")
+
+
 def test_window_collision_rate() -> None:
     r = window_collision_rate(np.array([1, 0, 1, 1, 0]), 2)
     assert r.tolist() == pytest.approx([1.0, 0.5, 0.5, 1.0, 0.5])
 
 
-def test_short_training_improves_the_return(tmp_path: Path) -> None:
+@pytest.mark.parametrize("cfg", [SMALL, SMALL_TD3], ids=["ddpg", "td3"])
+def test_short_training_improves_the_return(tmp_path: Path, cfg: DdpgConfig) -> None:
     env = ToyVecEnv(4, room_m=20.0, max_episode_steps=20)
-    s = train_loop(env, SMALL, _tcfg(total_env_steps=1600, num_envs=4, learning_starts=160,
+    s = train_loop(env, cfg, _tcfg(total_env_steps=1600, num_envs=4, learning_starts=160,
                                      checkpoint_every_steps=10_000, seed=0), tmp_path / "r")
     df = pd.read_csv(tmp_path / "r" / "train_log.csv")
     assert s["episodes"] == len(df) == 80

@@ -53,10 +53,10 @@ agent:
     map_crop_resolution_m: 0.1
     unknown_value: 0.5
   train:
-    total_env_steps: 6000000
-    wall_time_s: 1620
+    total_env_steps: 1000000
+    wall_time_s: null
     num_envs: 4
-    updates_per_step: 2
+    updates_per_step: 1
     learning_starts: 2000
     buffer_size: 100000
     checkpoint_every_steps: 20000
@@ -68,7 +68,7 @@ agent:
     progress: false
     max_episode_steps: 1000
     map_done_threshold: null
-    resume: false
+    resume: true
     ship_dir: results/checkpoints/ddpg_bee
     preset: null
     ddpg:
@@ -80,6 +80,10 @@ agent:
       actor_preact_l2: 0.001
       batch_size: 64
       fused_adam: true
+      twin_critic: true
+      policy_delay: 2
+      target_noise_std: 0.2
+      target_noise_clip: 0.5
       net:
         n_scan: 180
         n_action: 2
@@ -115,6 +119,6 @@ reward:
   w_max_rad_s: 2.84
   tolerance_beams: 0
 seed: 0
-run_dir: results/train/ddpg_bee/v2_seed0
+run_dir: results/train/ddpg_bee/v4_seed0
 experiment: train
 method: Ours
