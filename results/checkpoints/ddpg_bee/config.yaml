@@ -58,8 +58,8 @@ agent:
     num_envs: 4
     updates_per_step: 1
     learning_starts: 2000
-    buffer_size: 100000
-    checkpoint_every_steps: 20000
+    buffer_size: 1000000
+    checkpoint_every_steps: 100000
     collision_window: 100
     noise_sigma: 0.15
     noise_theta: 0.15
@@ -119,6 +119,6 @@ reward:
   w_max_rad_s: 2.84
   tolerance_beams: 0
 seed: 0
-run_dir: results/train/ddpg_bee/v4_seed0
+run_dir: results/train/ddpg_bee/v5_seed0
 experiment: train
 method: Ours
