@@ -20,6 +20,7 @@ of ``(λ/2)‖θ_Q‖²`` added to the critic's gradient, over all critic parame
 from __future__ import annotations
 
 import copy
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -81,10 +82,10 @@ def soft_update(target: nn.Module, online: nn.Module, tau: float) -> None:
     polyak(list(target.parameters()), list(online.parameters()), tau)
 
 
-def polyak(targets: list[torch.Tensor], onlines: list[torch.Tensor], tau: float) -> None:
+def polyak(targets: Sequence[torch.Tensor], onlines: Sequence[torch.Tensor], tau: float) -> None:
     """:func:`soft_update` on parameter lists (one foreach kernel)."""
     with torch.no_grad():
-        torch._foreach_lerp_(targets, onlines, tau)
+        torch._foreach_lerp_(list(targets), list(onlines), tau)
 
 
 def td_target(

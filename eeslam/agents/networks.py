@@ -169,9 +169,10 @@ class Critic(nn.Module):
             nn.Linear(self.encoder.out_features + cfg.n_action, cfg.hidden), nn.ReLU(),
             nn.Linear(cfg.hidden, cfg.hidden), nn.ReLU(),
         ) for _ in range(n_q))
-        self.heads = nn.ModuleList(nn.Linear(cfg.hidden, 1) for _ in range(n_q))
-        for head in self.heads:
+        heads = [nn.Linear(cfg.hidden, 1) for _ in range(n_q)]
+        for head in heads:
             _init_last(head)
+        self.heads = nn.ModuleList(heads)
 
     def forward(self, obs: dict[str, torch.Tensor], action: torch.Tensor) -> torch.Tensor:
         return self.q_from_features(self.encoder(obs), action)
