@@ -77,13 +77,9 @@ TABLE2: dict[str, float] = {
 ACTION_LOW, ACTION_HIGH = (0.0, -1.0), (1.0, 1.0)
 
 
-def soft_update(target: nn.Module, online: nn.Module, tau: float) -> None:
-    """``θ' ← τ θ + (1 − τ) θ'`` in place on ``target``'s parameters."""
-    polyak(list(target.parameters()), list(online.parameters()), tau)
-
-
-def polyak(targets: Sequence[torch.Tensor], onlines: Sequence[torch.Tensor], tau: float) -> None:
-    """:func:`soft_update` on parameter lists (one foreach kernel)."""
+def soft_update(targets: Sequence[torch.Tensor], onlines: Sequence[torch.Tensor],
+                tau: float) -> None:
+    """``θ' ← τ θ + (1 − τ) θ'`` in place on the ``targets`` parameters (one foreach kernel)."""
     with torch.no_grad():
         torch._foreach_lerp_(list(targets), list(onlines), tau)
 
@@ -182,7 +178,7 @@ class Ddpg:
         self.critic_opt.step()
         self.actor_opt.step()
         for target, online in self._targets:
-            polyak(target, online, self.cfg.tau)
+            soft_update(target, online, self.cfg.tau)
         out["losses/actor"] = float(actor_loss.detach())
         return out
 

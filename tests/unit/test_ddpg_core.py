@@ -55,9 +55,9 @@ def test_replay_ring_buffer_overwrites_oldest_and_samples_tensors() -> None:
 def test_soft_update_is_polyak_average() -> None:
     a, b = torch.nn.Linear(3, 2), torch.nn.Linear(3, 2)
     wa, wb = a.weight.detach().clone(), b.weight.detach().clone()
-    soft_update(a, b, tau=0.1)
+    soft_update(list(a.parameters()), list(b.parameters()), tau=0.1)
     assert torch.allclose(a.weight, 0.9 * wa + 0.1 * wb)
-    soft_update(a, b, tau=1.0)
+    soft_update(list(a.parameters()), list(b.parameters()), tau=1.0)
     assert torch.allclose(a.weight, wb)
 
 
