@@ -30,7 +30,7 @@ import torch
 from tqdm import tqdm
 
 from eeslam.agents.checkpoint import load_resume, save_policy, save_resume
-from eeslam.agents.ddpg import Ddpg, DdpgConfig
+from eeslam.agents.ddpg import ACTION_HIGH, ACTION_LOW, Ddpg, DdpgConfig
 from eeslam.agents.networks import preprocess_obs
 from eeslam.agents.noise import OUNoise
 from eeslam.agents.replay import ReplayBuffer
@@ -244,7 +244,7 @@ def train_loop(
                                        maxlen=tcfg.collision_window)
     n_coll = sum(bool(r["collided"]) for r in st["rows"])
     pobs = preprocess_obs(obs, cfg.net.map_pool)
-    lo, hi = np.array([0.0, -1.0], np.float32), np.array([1.0, 1.0], np.float32)
+    lo, hi = np.array(ACTION_LOW, np.float32), np.array(ACTION_HIGH, np.float32)
     t0, step0 = time.perf_counter(), int(st["global_step"])
     end_step = tcfg.total_env_steps if stop_at_step is None else min(stop_at_step,
                                                                      tcfg.total_env_steps)

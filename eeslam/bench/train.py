@@ -31,7 +31,14 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from eeslam.agents.ddpg import Ddpg, DdpgConfig, config_from_dict
+from eeslam.agents.ddpg import (
+    ACTION_HIGH,
+    ACTION_LOW,
+    Ddpg,
+    DdpgConfig,
+    config_from_dict,
+    td_target,
+)
 from eeslam.agents.loop import TrainConfig, train_loop
 from eeslam.agents.replay import ReplayBuffer
 from eeslam.paths import REPO_ROOT
@@ -67,19 +74,12 @@ def _filled_buffer(cfg: DdpgConfig, rng: np.random.Generator, n: int = 2048) -> 
 
 
 def _reference_update(agent: Ddpg, batch: dict) -> None:
-    """The textbook update (CleanRL's ddpg/td3_continuous_action): full forward passes for the
-    target, the critic loss and the actor loss (through the whole critic), default Adam, a
-    per-parameter soft update."""
+    """The textbook update (CleanRL's ddpg/td3_continuous_action): the same target, then full
+    forward passes for the critic loss and the actor loss (through the whole critic), default
+    Adam, a per-parameter soft update."""
     cfg, critic = agent.cfg, agent.critic
-    with torch.no_grad():
-        a_next = agent.actor_target(batch["next_obs"])
-        if cfg.target_noise_std > 0.0:
-            eps = (torch.randn_like(a_next) * cfg.target_noise_std).clamp(
-                -cfg.target_noise_clip, cfg.target_noise_clip)
-            a_next = torch.max(torch.min(a_next + eps, agent._high), agent._low)
-        qs_next = agent.critic_target.all_q(agent.critic_target.encoder(batch["next_obs"]), a_next)
-        q_next = torch.stack(qs_next).min(dim=0).values
-        y = batch["rewards"] + cfg.gamma * (1 - batch["terminated"]) * q_next
+    y = td_target(batch["rewards"], batch["terminated"], agent.target_q(batch["next_obs"]),
+                  cfg.gamma)  # the target is full forward passes in both
     qs = critic.all_q(critic.encoder(batch["obs"]), batch["actions"])
     loss = sum(F.mse_loss(q, y) for q in qs)
     agent.critic_opt.zero_grad()
@@ -121,7 +121,7 @@ def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
 
     envs = _envs(num_envs)
     envs.reset(seed=0)
-    lo, hi = np.array([0.0, -1.0]), np.array([1.0, 1.0])
+    lo, hi = np.array(ACTION_LOW), np.array(ACTION_HIGH)
     steps, t = 0, time.perf_counter()
     while time.perf_counter() - t < env_seconds:
         envs.step(rng.uniform(lo, hi, (num_envs, 2)).astype(np.float32))
