@@ -31,6 +31,8 @@ train:
   progress: true
   max_episode_steps: 1000      # §4.1.2: an episode ends on collision or after 1000 steps (C)
   map_done_threshold: null     # training episodes do not end on map completion
+  random_start_clearance_m: 0.3  # each episode starts at a random explorable cell this far from
+                               # obstacles, random yaw (ours; null: the world's start every time)
   resume: true                 # continue from <run dir>/resume.pt when it exists
   ship_dir: null               # copy policy.pt, config, log and curve here at the end
   # The shipped run DEVIATES from Table 2 (docs/ASSUMPTIONS.md, "DDPG agent and BEE reward"):

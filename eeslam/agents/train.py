@@ -27,7 +27,8 @@ from eeslam.errors import EeslamInputError
 log = logging.getLogger(__name__)
 
 #: ``train:`` keys that configure the run around the loop, not :class:`TrainConfig`.
-OUTER_KEYS = ("ddpg", "max_episode_steps", "map_done_threshold", "resume", "ship_dir", "preset")
+OUTER_KEYS = ("ddpg", "max_episode_steps", "map_done_threshold", "random_start_clearance_m",
+              "resume", "ship_dir", "preset")
 #: ``train.preset`` values: ``null`` (the ``train.ddpg`` node as written) or ``table2``.
 PRESETS = {"table2": TABLE2}
 SHIPPED = ("policy.pt", "config.yaml", "train_log.csv", "collision_rate.png", "summary.json")
@@ -72,8 +73,10 @@ def configs_of(cfg: DictConfig) -> tuple[DdpgConfig, TrainConfig, dict[str, Any]
 
 
 def build_train_envs(cfg: DictConfig, num_envs: int, max_episode_steps: int,
-                     map_done_threshold: float | None) -> Any:
-    """The batched training environments of ``cfg`` (each copy owns its SLAM and reward)."""
+                     map_done_threshold: float | None,
+                     random_start_clearance_m: float | None = None) -> Any:
+    """The batched training environments of ``cfg`` (each copy owns its SLAM and reward);
+    ``random_start_clearance_m`` set: every episode starts at a random explorable pose."""
     from eeslam.env.vector import BatchActiveSlamEnv
     from eeslam.factory import (
         build_obs_config,
@@ -86,7 +89,7 @@ def build_train_envs(cfg: DictConfig, num_envs: int, max_episode_steps: int,
     return BatchActiveSlamEnv(
         num_envs, build_world(cfg.env), build_sim_config(cfg), build_slam(cfg),
         build_reward(cfg), build_obs_config(cfg), max_episode_steps=max_episode_steps,
-        map_done_threshold=map_done_threshold,
+        map_done_threshold=map_done_threshold, random_start_clearance_m=random_start_clearance_m,
     )
 
 
@@ -106,8 +109,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     out_dir = run_dir_of(cfg)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    clearance = outer.get("random_start_clearance_m")
     envs = build_train_envs(cfg, tcfg.num_envs, int(outer.get("max_episode_steps", 1000)),
-                            outer.get("map_done_threshold"))
+                            outer.get("map_done_threshold"),
+                            None if clearance is None else float(clearance))
     _check_obs(dcfg, envs.envs[0].obs_cfg if hasattr(envs, "envs") else _obs_default())
     summary = train_loop(envs, dcfg, tcfg, out_dir, resume=bool(outer.get("resume", True)))
     plot_collision_rate(out_dir / "train_log.csv", out_dir / "collision_rate.png",

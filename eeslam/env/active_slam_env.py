@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from eeslam.errors import EeslamInputError
 from eeslam.env.observation import ObsConfig, build_observation, observation_space
 from eeslam.env.reward_base import CompletenessGainReward, RewardContext, RewardFn
 from eeslam.policy import PolicyInput
@@ -29,6 +30,7 @@ from eeslam.slam.oracle import OracleSlam, SupportsKnownCount
 from eeslam.types import Pose2D, Scan
 from eeslam.world.base import World
 from eeslam.world.coverage import completeness, explorable_mask
+from eeslam.world.start import draw_start, start_cells
 
 _SEED_HIGH = 2**63 - 1
 
@@ -65,6 +67,10 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         Terminate (``"map_done"``) once completeness ≥ this (``None``: never).
     start_pose_noise_std_m, start_yaw_noise_std_rad
         Gaussian perturbation of the world's start pose at reset (0: none).
+    random_start_clearance_m
+        ``None`` (default): every episode starts at the world's start pose. A value: every reset
+        draws the start uniformly from the explorable cells at least this far from an obstacle,
+        with a uniform yaw (a training option; the noise above is then not used).
     completeness_count
         ``"explorable"`` or ``"all"`` (see :func:`eeslam.world.coverage.completeness`).
     cast_grid, explorable
@@ -85,6 +91,7 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         map_done_threshold: float | None = None,
         start_pose_noise_std_m: float = 0.0,
         start_yaw_noise_std_rad: float = 0.0,
+        random_start_clearance_m: float | None = None,
         completeness_count: Literal["explorable", "all"] = "explorable",
         cast_grid: CastGrid | None = None,
         explorable: np.ndarray | None = None,
@@ -103,6 +110,14 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self.sim = Simulator(world, self.sim_cfg, cast_grid=cast_grid)
         self.mask = explorable if explorable is not None else explorable_mask(world)
         self._mask_size = max(int(self.mask.sum()), 1)
+        self._start_cells: tuple[np.ndarray, np.ndarray] | None = None
+        if random_start_clearance_m is not None:
+            self._start_cells = start_cells(world.occupied, world.spec,
+                                            float(random_start_clearance_m), within=self.mask)
+            if self._start_cells[0].size == 0:
+                raise EeslamInputError(
+                    None, "random_start_clearance_m", f"no explorable cell of world "
+                    f"{world.name} is {float(random_start_clearance_m):.3f} m from obstacles")
         self._fast_count = completeness_count == "explorable" and isinstance(
             self.slam, SupportsKnownCount)
         if self._fast_count:
@@ -133,6 +148,8 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
                 "reward_terms": terms}
 
     def _start_pose(self) -> Pose2D:
+        if self._start_cells is not None:
+            return draw_start(self.world.spec, *self._start_cells, self.np_random)
         s = self.world.start
         if self.start_pose_noise_std_m <= 0.0 and self.start_yaw_noise_std_rad <= 0.0:
             return s

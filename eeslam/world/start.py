@@ -71,6 +71,27 @@ def reachable_region(candidates: np.ndarray) -> np.ndarray:
     return np.asarray(labels == best)
 
 
+def start_cells(occupied: np.ndarray, spec: GridSpec, min_clearance_m: float,
+                within: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """``(rows, cols)`` of the cells a start may be drawn from: clearance ``>= min_clearance_m``,
+    in the :func:`reachable_region` of such cells, or (when given) inside the bool mask
+    ``within`` instead of that region."""
+    ok = clearance_m(occupied, spec) >= min_clearance_m
+    region = reachable_region(ok) if within is None else ok & within
+    rows, cols = np.nonzero(region)
+    return rows, cols
+
+
+def draw_start(spec: GridSpec, rows: np.ndarray, cols: np.ndarray,
+               rng: np.random.Generator) -> Pose2D:
+    """One of the cells ``(rows, cols)`` uniformly (its centre) with a yaw uniform in
+    ``[-pi, pi)``; deterministic given ``rng``'s state."""
+    k = int(rng.integers(rows.size))
+    x, y = cell_to_world(spec, rows[k : k + 1], cols[k : k + 1])
+    yaw = float(rng.uniform(-np.pi, np.pi))
+    return Pose2D(float(x[0]), float(y[0]), yaw)
+
+
 def choose_start(
     occupied: np.ndarray,
     spec: GridSpec,
@@ -83,17 +104,12 @@ def choose_start(
 
     Deterministic given ``rng``'s state.
     """
-    ok = clearance_m(occupied, spec) >= min_clearance_m
-    region = reachable_region(ok)
-    rows, cols = np.nonzero(region)
+    rows, cols = start_cells(occupied, spec, min_clearance_m)
     if rows.size == 0:
         raise EeslamInputError(
             path, "start", f"no free cell has the required clearance {min_clearance_m:.3f} m"
         )
-    k = int(rng.integers(rows.size))
-    x, y = cell_to_world(spec, rows[k : k + 1], cols[k : k + 1])
-    yaw = float(rng.uniform(-np.pi, np.pi))
-    return Pose2D(float(x[0]), float(y[0]), yaw)
+    return draw_start(spec, rows, cols, rng)
 
 
 def reachable_free_area_m2(occupied: np.ndarray, spec: GridSpec, start: Pose2D) -> float:

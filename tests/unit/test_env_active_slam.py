@@ -141,3 +141,29 @@ def test_fast_completeness_equals_generic_and_policy_input() -> None:
     assert isinstance(pi, PolicyInput) and pi.dt_s == 0.2 and pi.v_max_m_s == 0.22
     assert pi.completeness == env.completeness_now and pi.pose_cov.shape == (3, 3)
     assert isinstance(env.slam, OracleSlam)
+
+
+def test_random_start_is_explorable_clear_seeded_and_varied() -> None:
+    from eeslam.world.start import clearance_m
+
+    world = box_room_world(4.0, 3.0)
+    env = ActiveSlamEnv(world, random_start_clearance_m=0.4)
+    clear = clearance_m(world.occupied, world.spec)
+    starts = []
+    for seed in range(6):
+        p = env.reset(seed=seed)[1]["pose_true"]
+        starts.append((round(p.x_m, 6), round(p.y_m, 6), round(p.yaw_rad, 6)))
+        col = int((p.x_m - world.spec.origin_x_m) / world.spec.resolution_m)
+        row = int((p.y_m - world.spec.origin_y_m) / world.spec.resolution_m)
+        assert env.mask[row, col] and clear[row, col] >= 0.4
+    assert len(set(starts)) == 6                       # every seed a different pose
+    again = env.reset(seed=3)[1]["pose_true"]
+    assert (round(again.x_m, 6), round(again.y_m, 6), round(again.yaw_rad, 6)) == starts[3]
+    assert ActiveSlamEnv(world).reset(seed=3)[1]["pose_true"] == world.start  # default: fixed
+
+
+def test_random_start_without_room_is_an_input_error() -> None:
+    from eeslam.errors import EeslamInputError
+
+    with pytest.raises(EeslamInputError, match="random_start_clearance_m"):
+        ActiveSlamEnv(box_room_world(4.0, 3.0), random_start_clearance_m=5.0)
