@@ -15,12 +15,14 @@ Logs: ``train_log.csv`` (one row per episode, with the collision rate over the l
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import logging
 import math
 import pickle
 import time
 from collections import deque
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -184,6 +186,29 @@ def _restore(path: Path, agent: Ddpg, rb: ReplayBuffer, rngs: dict[str, np.rando
     return envs, obs, st
 
 
+def subnormals_flushed() -> bool:
+    """``True`` when this thread's CPU flushes subnormal floats to zero (FTZ/DAZ set)."""
+    tiny = np.array([np.finfo(np.float32).smallest_subnormal], dtype=np.float32)
+    return bool((tiny * np.float32(1.0))[0] == 0.0)
+
+
+@contextlib.contextmanager
+def flushing_subnormals() -> Iterator[None]:
+    """Flush subnormal floats to zero inside the block, then restore the caller's setting.
+
+    Adam's second moments of near-dead units underflow to subnormal floats, which the CPU
+    computes ~10x slower (measured: fused Adam 1.8 -> 0.6 ms per step in a real run); flushing
+    them is deterministic. The flag is process state that other code (hypothesis, numerics
+    tests) relies on, so it is put back on exit.
+    """
+    before = subnormals_flushed()
+    torch.set_flush_denormal(True)
+    try:
+        yield
+    finally:
+        torch.set_flush_denormal(before)
+
+
 def train_loop(
     envs: Any,
     cfg: DdpgConfig,
@@ -215,11 +240,13 @@ def train_loop(
         ``collision_rate_window`` (last), ``collision_rate_cum``, ``finished`` (reached
         ``total_env_steps``), paths.
     """
+    with flushing_subnormals():
+        return _train_loop(envs, cfg, tcfg, out_dir, resume, stop_at_step)
+
+
+def _train_loop(envs: Any, cfg: DdpgConfig, tcfg: TrainConfig, out_dir: Path, resume: bool,
+                stop_at_step: int | None) -> dict[str, Any]:
     torch.set_num_threads(1)
-    # Adam's second moments of near-dead units underflow to subnormal floats, which the CPU
-    # computes ~10x slower (measured: fused Adam 1.8 -> 0.6 ms per step in a real run); flushing
-    # them to zero changes nothing visible and is deterministic.
-    torch.set_flush_denormal(True)
     out_dir.mkdir(parents=True, exist_ok=True)
     n_env = int(envs.num_envs)
     if n_env != tcfg.num_envs:

@@ -39,7 +39,7 @@ from eeslam.agents.ddpg import (
     config_from_dict,
     td_target,
 )
-from eeslam.agents.loop import TrainConfig, train_loop
+from eeslam.agents.loop import TrainConfig, flushing_subnormals, train_loop
 from eeslam.agents.replay import ReplayBuffer
 from eeslam.paths import REPO_ROOT
 
@@ -51,7 +51,8 @@ def _envs(num_envs: int, max_episode_steps: int = 1000) -> Any:
 
     with initialize_config_dir(config_dir=str(REPO_ROOT / "conf"), version_base="1.3"):
         cfg = compose("train")
-    return build_train_envs(cfg, num_envs, max_episode_steps, None)
+    return build_train_envs(cfg, num_envs, max_episode_steps, None,
+                            cfg.agent.train.get("random_start_clearance_m"))
 
 
 def _shipped() -> tuple[DdpgConfig, int]:
@@ -109,8 +110,13 @@ def _rate(fn: Any, n: int) -> float:
 def run(out: Path | None = None, num_envs: int = 4, n_updates: int = 150,
         env_seconds: float = 3.0, train_env_steps: int = 1200) -> dict[str, Any]:
     """Measure and write ``results/bench/train.json``; returns the dict."""
+    with flushing_subnormals():    # as train_loop does
+        return _run(out, num_envs, n_updates, env_seconds, train_env_steps)
+
+
+def _run(out: Path | None, num_envs: int, n_updates: int, env_seconds: float,
+         train_env_steps: int) -> dict[str, Any]:
     torch.set_num_threads(1)
-    torch.set_flush_denormal(True)    # as train_loop does
     rng = np.random.default_rng(0)
     cfg, shipped = _shipped()
     rb = _filled_buffer(cfg, rng)

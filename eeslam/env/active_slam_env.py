@@ -19,9 +19,9 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from eeslam.errors import EeslamInputError
 from eeslam.env.observation import ObsConfig, build_observation, observation_space
 from eeslam.env.reward_base import CompletenessGainReward, RewardContext, RewardFn
+from eeslam.errors import EeslamInputError
 from eeslam.policy import PolicyInput
 from eeslam.sim.lidar import CastGrid
 from eeslam.sim.simulator import SimConfig, SimStep, Simulator

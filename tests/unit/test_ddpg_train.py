@@ -121,3 +121,12 @@ def test_same_seed_same_curve_on_the_real_env(tmp_path: Path) -> None:
     pd.testing.assert_frame_equal(logs[0], logs[1])
     for key, v in weights[0].items():
         assert torch.equal(v, weights[1][key]), key
+
+
+def test_train_loop_restores_the_subnormal_setting(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from eeslam.agents.loop import flushing_subnormals, subnormals_flushed
+
+    assert not subnormals_flushed()
+    with flushing_subnormals():
+        assert subnormals_flushed()
+    assert not subnormals_flushed()      # hypothesis and numerics tests need subnormals back
