@@ -23,11 +23,10 @@ experiments:
         ssim: {min: 0.85}
         cost_j_per_m2.printed: {max: 20.0}
         collided: {max: 1}             # the shipped D3QN checkpoint ends its episode in a collision
-      Ours:                            # measured: M 0.980, SSIM 0.94, cost 9.3; collides at 195 s
-        completeness: {min: 0.95}      # (shipped DDPG/TD3 checkpoint, 10^6 steps, 1178 episodes)
+      Ours:                            # measured: M 0.991, SSIM 0.92, cost 3.8; done at 79 s
+        completeness: {min: 0.95}      # (shipped DDPG/TD3 checkpoint, 2*10^6 steps, 2316 episodes)
         ssim: {min: 0.85}
         cost_j_per_m2.printed: {max: 20.0}
-        collided: {max: 1}             # the shipped policy ends its Env-1 episode in a collision
   paper:                               # coarse sanity bounds for `eeslam-check results/paper`
     "*":
       "*":

@@ -53,7 +53,7 @@ agent:
     map_crop_resolution_m: 0.1
     unknown_value: 0.5
   train:
-    total_env_steps: 1000000
+    total_env_steps: 2000000
     wall_time_s: null
     num_envs: 4
     updates_per_step: 1
@@ -68,8 +68,9 @@ agent:
     progress: false
     max_episode_steps: 1000
     map_done_threshold: null
+    random_start_clearance_m: 0.3
     resume: true
-    ship_dir: results/checkpoints/ddpg_bee
+    ship_dir: /tmp/v6x2_ship
     preset: null
     ddpg:
       actor_lr: 0.0001
@@ -119,6 +120,6 @@ reward:
   w_max_rad_s: 2.84
   tolerance_beams: 0
 seed: 0
-run_dir: results/train/ddpg_bee/v5_seed0
+run_dir: /work/main/results/train/ddpg_bee/v6x2_seed0
 experiment: train
 method: Ours
