@@ -5,9 +5,9 @@ Examples
 ``eeslam-train agent=ddpg_bee env=env2``
     the paper's agent in Env-2, run folder ``results/train/ddpg_bee/seed=0``; run it again to
     resume after an interruption;
-``eeslam-train agent=ddpg_bee env=env2 agent.train.total_env_steps=1000000 \
+``eeslam-train agent=ddpg_bee env=env2 agent.train.total_env_steps=2000000 \
 agent.train.ship_dir=results/checkpoints/ddpg_bee``
-    the shipped run (10⁶ env steps, ≈ 1 h on one core), its outputs copied to the shipped
+    the shipped run (2·10⁶ env steps, ≈ 1.7 h on one core), its outputs copied to the shipped
     checkpoint folder (``agent.train.wall_time_s`` adds a time box, not reproducible);
 ``eeslam-train agent=d3qn_dopt``
     the DDS baseline.
