@@ -123,7 +123,7 @@ def test_same_seed_same_curve_on_the_real_env(tmp_path: Path) -> None:
         assert torch.equal(v, weights[1][key]), key
 
 
-def test_train_loop_restores_the_subnormal_setting(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_flushing_subnormals_restores_the_setting() -> None:
     from eeslam.agents.loop import flushing_subnormals, subnormals_flushed
 
     assert not subnormals_flushed()
