@@ -109,10 +109,8 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     out_dir = run_dir_of(cfg)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
-    clearance = outer.get("random_start_clearance_m")
     envs = build_train_envs(cfg, tcfg.num_envs, int(outer.get("max_episode_steps", 1000)),
-                            outer.get("map_done_threshold"),
-                            None if clearance is None else float(clearance))
+                            outer.get("map_done_threshold"), outer.get("random_start_clearance_m"))
     _check_obs(dcfg, envs.envs[0].obs_cfg if hasattr(envs, "envs") else _obs_default())
     summary = train_loop(envs, dcfg, tcfg, out_dir, resume=bool(outer.get("resume", True)))
     plot_collision_rate(out_dir / "train_log.csv", out_dir / "collision_rate.png",
