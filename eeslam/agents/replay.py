@@ -94,14 +94,26 @@ class ReplayBuffer:
         }
 
     def load_state_dict(self, state: dict) -> None:
-        """Restore :meth:`state_dict` (the capacity must match)."""
-        if int(state["capacity"]) != self.capacity:
-            raise ValueError(f"replay capacity {state['capacity']} != {self.capacity}")
-        n = int(state["size"])
+        """Restore :meth:`state_dict` into a buffer of the same or a larger capacity.
+
+        A larger buffer takes the stored transitions oldest first and goes on writing after
+        them; when none had been overwritten yet (stored size = transitions ever added), that
+        is exactly the state an uninterrupted run with the larger capacity would have, so a
+        run can be resumed with ``buffer_size`` raised to hold all of its experience."""
+        stored_capacity, n = int(state["capacity"]), int(state["size"])
+        if stored_capacity > self.capacity:
+            raise ValueError(f"replay capacity {stored_capacity} > {self.capacity}: a resumed "
+                             "buffer can grow, not shrink")
+        pos = int(state["pos"])
+        grows = stored_capacity < self.capacity
+        # chronological order: in a full buffer the oldest transition sits at the write position
+        order: np.ndarray | slice = (np.roll(np.arange(n), -pos)
+                                     if grows and n == stored_capacity else slice(0, n))
         for k in self.obs:
-            self.obs[k][:n] = state["obs"][k]
-            self.next_obs[k][:n] = state["next_obs"][k]
-        self.actions[:n] = state["actions"]
-        self.rewards[:n] = state["rewards"]
-        self.terminated[:n] = state["terminated"]
-        self.pos, self.size = int(state["pos"]), n
+            self.obs[k][:n] = np.asarray(state["obs"][k])[order]
+            self.next_obs[k][:n] = np.asarray(state["next_obs"][k])[order]
+        self.actions[:n] = np.asarray(state["actions"])[order]
+        self.rewards[:n] = np.asarray(state["rewards"])[order]
+        self.terminated[:n] = np.asarray(state["terminated"])[order]
+        self.size = n
+        self.pos = n % self.capacity if grows else pos

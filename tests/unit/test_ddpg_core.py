@@ -52,6 +52,36 @@ def test_replay_ring_buffer_overwrites_oldest_and_samples_tensors() -> None:
         ReplayBuffer(0 + 1, SHAPES).sample(1, rng)
 
 
+def _fill(rb: ReplayBuffer, rewards: list[float], rng: np.random.Generator) -> None:
+    for r in rewards:
+        o = _obs(1, rng, value=r)
+        rb.add(o, o, np.full((1, 2), r), np.array([r]), np.array([False]))
+
+
+def test_replay_resumes_into_a_larger_buffer_oldest_first() -> None:
+    rng = np.random.default_rng(0)
+    unwrapped, wrapped = ReplayBuffer(4, SHAPES), ReplayBuffer(4, SHAPES)
+    _fill(unwrapped, [0.0, 1.0, 2.0, 3.0], rng)          # full, nothing overwritten
+    _fill(wrapped, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0], rng)  # slots 0-1 overwritten by 4, 5
+    uninterrupted = ReplayBuffer(8, SHAPES)
+    _fill(uninterrupted, [0.0, 1.0, 2.0, 3.0], rng)
+    grown = ReplayBuffer(8, SHAPES)
+    grown.load_state_dict(unwrapped.state_dict())
+    assert (grown.pos, len(grown)) == (uninterrupted.pos, len(uninterrupted))
+    for name in ("rewards", "actions", "terminated"):
+        assert np.array_equal(getattr(grown, name), getattr(uninterrupted, name))
+    assert np.array_equal(grown.obs["map"], uninterrupted.obs["map"])
+    s1, s2 = np.random.default_rng(5), np.random.default_rng(5)
+    assert torch.equal(grown.sample(16, s1)["rewards"], uninterrupted.sample(16, s2)["rewards"])
+    grown.load_state_dict(wrapped.state_dict())
+    assert grown.rewards[:4].tolist() == [2.0, 3.0, 4.0, 5.0] and grown.pos == 4
+    assert grown.obs["scan"][:4, 0].tolist() == [2.0, 3.0, 4.0, 5.0]
+    _fill(grown, [6.0], rng)
+    assert grown.rewards[4] == 6.0 and len(grown) == 5
+    with pytest.raises(ValueError, match="grow, not shrink"):
+        ReplayBuffer(2, SHAPES).load_state_dict(wrapped.state_dict())
+
+
 def test_soft_update_is_polyak_average() -> None:
     a, b = torch.nn.Linear(3, 2), torch.nn.Linear(3, 2)
     wa, wb = a.weight.detach().clone(), b.weight.detach().clone()
