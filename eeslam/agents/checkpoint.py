@@ -10,7 +10,6 @@
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +17,7 @@ import torch
 
 from eeslam.agents.ddpg import DdpgConfig, config_from_dict, config_to_dict
 from eeslam.agents.networks import Actor
-from eeslam.atomic import atomic_write_bytes
+from eeslam.atomic import atomic_write_stream
 from eeslam.errors import EeslamInputError
 
 POLICY_FORMAT = "eeslam-ddpg-policy"
@@ -26,10 +25,9 @@ POLICY_VERSION = 1
 
 
 def atomic_torch_save(obj: object, path: Path) -> None:
-    """``torch.save`` to a temporary file in the same folder, then rename over ``path``."""
-    buf = io.BytesIO()
-    torch.save(obj, buf)
-    atomic_write_bytes(path, buf.getvalue())
+    """``torch.save`` streamed to a temporary file in the same folder, then renamed over ``path``
+    (no in-memory copy: a resume checkpoint holds the whole replay memory)."""
+    atomic_write_stream(path, lambda fh: torch.save(obj, fh))
 
 
 def save_policy(path: Path, actor: Actor, cfg: DdpgConfig, meta: dict[str, Any]) -> None:
@@ -89,7 +87,8 @@ def save_resume(path: Path, state: dict[str, Any]) -> None:
 def load_resume(path: Path) -> dict[str, Any]:
     """Read :func:`save_resume`'s file (``EeslamInputError`` when it is corrupt)."""
     try:
-        state = torch.load(path, map_location="cpu", weights_only=False)
+        # mmap: tensors (the replay memory) are paged in from the file, not read into a copy
+        state = torch.load(path, map_location="cpu", weights_only=False, mmap=True)
     except Exception as exc:  # noqa: BLE001
         raise EeslamInputError(path, "resume",
                                f"not a readable training checkpoint ({exc})") from exc

@@ -83,14 +83,20 @@ class ReplayBuffer:
         }
 
     def state_dict(self) -> dict[str, object]:
-        """The filled part and the write position (for resumable checkpoints)."""
+        """The filled part and the write position (for resumable checkpoints), as tensors that
+        *share* the buffer's memory (``torch.save`` writes them without a copy; serialise the
+        result before the next :meth:`add`)."""
         n = self.size
+
+        def _view(a: np.ndarray) -> torch.Tensor:
+            return torch.from_numpy(a[:n])
+
         return {
             "capacity": self.capacity, "pos": self.pos, "size": n,
-            "obs": {k: v[:n].copy() for k, v in self.obs.items()},
-            "next_obs": {k: v[:n].copy() for k, v in self.next_obs.items()},
-            "actions": self.actions[:n].copy(), "rewards": self.rewards[:n].copy(),
-            "terminated": self.terminated[:n].copy(),
+            "obs": {k: _view(v) for k, v in self.obs.items()},
+            "next_obs": {k: _view(v) for k, v in self.next_obs.items()},
+            "actions": _view(self.actions), "rewards": _view(self.rewards),
+            "terminated": _view(self.terminated),
         }
 
     def load_state_dict(self, state: dict) -> None:

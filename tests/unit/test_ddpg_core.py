@@ -73,7 +73,9 @@ def test_replay_resumes_into_a_larger_buffer_oldest_first() -> None:
     assert np.array_equal(grown.obs["map"], uninterrupted.obs["map"])
     s1, s2 = np.random.default_rng(5), np.random.default_rng(5)
     assert torch.equal(grown.sample(16, s1)["rewards"], uninterrupted.sample(16, s2)["rewards"])
-    grown.load_state_dict(wrapped.state_dict())
+    state = wrapped.state_dict()                        # views: torch.save copies nothing
+    assert np.shares_memory(np.asarray(state["obs"]["map"]), wrapped.obs["map"])
+    grown.load_state_dict(state)
     assert grown.rewards[:4].tolist() == [2.0, 3.0, 4.0, 5.0] and grown.pos == 4
     assert grown.obs["scan"][:4, 0].tolist() == [2.0, 3.0, 4.0, 5.0]
     _fill(grown, [6.0], rng)

@@ -54,8 +54,8 @@ def test_truncated_transitions_are_stored_as_non_terminal_with_final_obs(tmp_pat
     assert rb["size"] == 20 and not rb["terminated"].any()       # truncation != termination
     # s' of every transition, step-limit ones included, is the obs after the action (its
     # prev_action is that action), never the reset obs (prev_action 0)
-    stored = rb["next_obs"]["prev_action"].astype(np.float32)
-    assert np.allclose(stored, rb["actions"], atol=1e-3)
+    stored = np.asarray(rb["next_obs"]["prev_action"], dtype=np.float32)
+    assert np.allclose(stored, np.asarray(rb["actions"]), atol=1e-3)
     assert np.abs(stored).min() > 0.0
     df = pd.read_csv(out / "train_log.csv")
     assert (df["termination"] == "step_limit").all() and (df["length"] == 5).all()
