@@ -21,7 +21,8 @@ train:
   num_envs: 4                  # BatchActiveSlamEnv copies stepped together
   updates_per_step: 1          # critic updates per vector step (update-to-data 1/num_envs)
   learning_starts: 2000        # env steps of uniform random actions first
-  buffer_size: 1000000         # replay capacity (paper: not given; Lillicrap et al.: 10^6)
+  buffer_size: 2000000         # replay capacity: the shipped 2e6-step run evicts nothing (paper:
+                               # not given; Lillicrap et al.: 10^6); ~3.5 GB when full
   checkpoint_every_steps: 100000  # resume.pt holds the replay (up to ~1.8 GB at 10^6)
   collision_window: 100        # episodes per collision-rate window (Fig. 7)
   noise_sigma: 0.15            # Table 2: OU sigma

@@ -58,7 +58,7 @@ agent:
     num_envs: 4
     updates_per_step: 1
     learning_starts: 2000
-    buffer_size: 1000000
+    buffer_size: 2000000
     checkpoint_every_steps: 100000
     collision_window: 100
     noise_sigma: 0.15
@@ -70,7 +70,7 @@ agent:
     map_done_threshold: null
     random_start_clearance_m: 0.3
     resume: true
-    ship_dir: /tmp/v6x2_ship
+    ship_dir: /tmp/v8_ship
     preset: null
     ddpg:
       actor_lr: 0.0001
@@ -120,6 +120,6 @@ reward:
   w_max_rad_s: 2.84
   tolerance_beams: 0
 seed: 0
-run_dir: /work/main/results/train/ddpg_bee/v6x2_seed0
+run_dir: /work/main/results/train/ddpg_bee/v8_seed0
 experiment: train
 method: Ours
