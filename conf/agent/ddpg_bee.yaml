@@ -23,7 +23,7 @@ train:
   learning_starts: 2000        # env steps of uniform random actions first
   buffer_size: 2000000         # replay capacity: the shipped 2e6-step run evicts nothing (paper:
                                # not given; Lillicrap et al.: 10^6); ~3.5 GB when full
-  checkpoint_every_steps: 100000  # resume.pt holds the replay (up to ~1.8 GB at 10^6)
+  checkpoint_every_steps: 100000  # resume.pt holds the replay (~1.75 GB per 10^6 transitions)
   collision_window: 100        # episodes per collision-rate window (Fig. 7)
   noise_sigma: 0.15            # Table 2: OU sigma
   noise_theta: 0.15            # Lillicrap et al.
