@@ -33,8 +33,8 @@ slam:
     logodds_max: 4.0
     occupied_thresh: 0.65
     free_thresh: 0.196
-    insert_no_return: false
-    no_return_range_m: null
+    insert_no_return: true
+    no_return_range_m: 5.0
   pose_std_m: 0.01
   yaw_std_rad: 0.01
 agent:
@@ -53,7 +53,7 @@ agent:
     map_crop_resolution_m: 0.1
     unknown_value: 0.5
   train:
-    total_env_steps: 2000000
+    total_env_steps: 1000000
     wall_time_s: null
     num_envs: 4
     updates_per_step: 1
@@ -70,7 +70,7 @@ agent:
     map_done_threshold: null
     random_start_clearance_m: 0.3
     resume: true
-    ship_dir: /tmp/v8_ship
+    ship_dir: results/checkpoints/ddpg_bee
     preset: null
     ddpg:
       actor_lr: 0.0001
@@ -120,6 +120,6 @@ reward:
   w_max_rad_s: 2.84
   tolerance_beams: 0
 seed: 0
-run_dir: /work/main/results/train/ddpg_bee/v8_seed0
+run_dir: results/train/ddpg_bee/v9_seed0
 experiment: train
 method: Ours
