@@ -23,8 +23,8 @@ experiments:
         ssim: {min: 0.85}
         cost_j_per_m2.printed: {max: 20.0}
         collided: {max: 1}             # the shipped D3QN checkpoint ends its episode in a collision
-      Ours:                            # measured: M 0.976, SSIM 0.94, cost 13.2; done at 270 s
-        completeness: {min: 0.95}      # (shipped DDPG/TD3 checkpoint, 2*10^6 steps, 2330 episodes)
+      Ours:                            # measured: M 0.973, SSIM 0.92, cost 13.0; done at 276 s
+        completeness: {min: 0.95}      # (shipped DDPG/TD3 checkpoint v9, 10^6 steps, 1243 episodes)
         ssim: {min: 0.85}
         cost_j_per_m2.printed: {max: 20.0}
   paper:                               # coarse sanity bounds for `eeslam-check results/paper`
