@@ -113,8 +113,9 @@ class ReplayBuffer:
         pos = int(state["pos"])
         grows = stored_capacity < self.capacity
         # chronological order: in a full buffer the oldest transition sits at the write position
+        # (at position 0 the stored order already is chronological: no index copy)
         order: np.ndarray | slice = (np.roll(np.arange(n), -pos)
-                                     if grows and n == stored_capacity else slice(0, n))
+                                     if grows and n == stored_capacity and pos else slice(0, n))
         for k in self.obs:
             self.obs[k][:n] = np.asarray(state["obs"][k])[order]
             self.next_obs[k][:n] = np.asarray(state["next_obs"][k])[order]
