@@ -6,11 +6,12 @@ the beam crosses before it gets ``logit(p_miss)``; values are clamped to
 ``[logodds_min, logodds_max]``. As in Cartographer's ``ProbabilityGridRangeDataInserter2D``, a
 cell is updated **at most once per scan** and hits win over misses (hits are inserted first).
 
-No-return beams (``+inf``): ROS Cartographer drops LaserScan readings outside
-``[range_min, range_max]`` before insertion, so they clear nothing; GMapping likewise only clears
-along no-return beams when configured (``maxUrange`` < ``maxRange``). The default here
-(``insert_no_return=False``) does the same; with ``insert_no_return=True`` a no-return beam clears
-free space up to ``no_return_range_m`` (default: the scan's ``range_max_m``).
+No-return beams (``+inf``): with ``insert_no_return=True`` (the default) a no-return beam clears
+free space up to ``no_return_range_m`` (``None``: the scan's ``range_max_m``), the rule of this
+harness's graph and particle-filter backends (``missing_ray_length_m`` clipped to the scan's
+range, ``eeslam.slam.scan_points``), so a policy sees the same kind of map on every backend.
+``insert_no_return=False`` clears nothing along them, as ROS Cartographer does after dropping
+LaserScan readings outside ``[range_min, range_max]`` (docs/ASSUMPTIONS.md, "Oracle mapping").
 
 Conversion to ROS values uses map_server's thresholds: ``p > occupied_thresh`` → 100,
 ``p < free_thresh`` → 0, otherwise -1 (unknown).
@@ -46,7 +47,7 @@ class LogOddsConfig:
     logodds_max: float = 4.0
     occupied_thresh: float = 0.65
     free_thresh: float = 0.196
-    insert_no_return: bool = False
+    insert_no_return: bool = True
     no_return_range_m: float | None = None
 
     def __post_init__(self) -> None:

@@ -35,7 +35,7 @@ def test_hits_misses_and_once_per_scan() -> None:
     spec = world.spec
     lo, ros, stamp = LogOddsConfig().new_maps(spec)
     mask = np.ones(spec.shape, dtype=bool)
-    cfg = LogOddsConfig()
+    cfg = LogOddsConfig(insert_no_return=False)
     pose = Pose2D(1.0, 1.5, 0.0)
     scan = _scan([1.02, np.inf, np.inf, np.inf])  # one beam along +x hitting at x = 2.02
     d = insert_scan_inplace(lo, ros, stamp, 1, mask, spec, pose, scan, cfg)
@@ -63,7 +63,16 @@ def test_hit_wins_over_miss_in_the_same_scan() -> None:
     assert lo[_cell(spec, 2.02, 1.5)] > 0
 
 
-def test_no_return_beams_clear_when_configured() -> None:
+def test_no_return_beams_clear_the_scan_range_by_default() -> None:
+    spec = box_room_world(8.0, 3.0).spec
+    lo, ros, stamp = LogOddsConfig().new_maps(spec)
+    insert_scan_inplace(lo, ros, stamp, 1, np.ones(spec.shape, bool), spec, Pose2D(1.0, 1.5, 0.0),
+                        _scan([np.inf, np.inf, np.inf, np.inf]), LogOddsConfig())
+    assert lo[_cell(spec, 4.45, 1.5)] < 0  # range_max = 3.5 m: the backends' min(5 m, range_max)
+    assert lo[_cell(spec, 4.55, 1.5)] == 0.0
+
+
+def test_no_return_range_is_configurable() -> None:
     spec = box_room_world(4.0, 3.0).spec
     lo, ros, stamp = LogOddsConfig().new_maps(spec)
     cfg = LogOddsConfig(insert_no_return=True, no_return_range_m=1.0)
