@@ -34,7 +34,7 @@ slam:
     occupied_thresh: 0.65
     free_thresh: 0.196
     insert_no_return: true
-    no_return_range_m: 5.0
+    no_return_range_m: null
   pose_std_m: 0.01
   yaw_std_rad: 0.01
 agent:
@@ -120,6 +120,6 @@ reward:
   w_max_rad_s: 2.84
   tolerance_beams: 0
 seed: 0
-run_dir: results/train/ddpg_bee/v9_seed0
+run_dir: results/train/ddpg_bee/v10_seed0
 experiment: train
 method: Ours
