@@ -25,9 +25,9 @@ lint: install
 
 test: lint
 	$(BIN)/pytest -q -n 2 --dist loadfile
-	@# CI sweep (issue #7): Env-1, one seed, every method, oracle mapping, then the gate
+	@# CI sweep: Env-1, one seed, every method, oracle mapping (one multirun, scored), then the gate
 	rm -rf results/ci
-	$(BIN)/python -m eeslam.sweep ci --workers 2 --no-progress; \
+	$(BIN)/eeslam-run -m +experiment=ci hydra.launcher.n_jobs=2; \
 	  $(BIN)/eeslam-check results/ci
 
 test-slow: install
@@ -39,7 +39,7 @@ bench: install
 audit: install
 	$(BIN)/eeslam-audit
 
-# sweep (MC first, resumable) -> Tables 3-4 + claims -> audit -> figures -> paper_tables/REPORT.md
+# runs (one multirun, resumable) -> scores -> Tables 3-4 + claims -> audit -> figures -> REPORT.md
 tables: install
 	$(BIN)/python -m eeslam.make_tables --experiment $(or $(EXPERIMENT),paper) --seeds $(SEEDS) \
 	  --workers $(or $(WORKERS),2)

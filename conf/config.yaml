@@ -17,18 +17,27 @@ map_done_threshold: null # completeness in [0, 1] that ends the episode (null: t
 experiment_name: adhoc   # results/<experiment_name>/...; set by conf/experiment/*.yaml
 method: ${agent.method}  # the table row name (MC, FD, DDS, Ours); names the run folder
 results_root: results
-reference_method: MC     # Table 3's reference map comes from this method's run (same env, seed)
 progress: true           # tqdm bar over the episode's steps
 figure: true             # map_trajectory.png in the run folder
-force: false             # re-run even a finished run folder
+force: false             # re-run a finished run folder (even one with other settings)
 torch_threads: 1
 env_class: eeslam.env.active_slam_env.ActiveSlamEnv  # the class build_env constructs
 
 hydra:
+  # A run's folder is named by its settings (eeslam/identity.py): <env>/<method>/<variant>/seed=k,
+  # where <variant> is the readable overrides (Hydra's override_dirname less the place keys) and
+  # a stable key of the resolved settings, so a sweep over any key gives one folder per value.
   run:
-    dir: ${results_root}/${experiment_name}/${env.name}/${method}/seed=${seed}
+    dir: ${results_root}/${experiment_name}/${env.name}/${method}/${eeslam_variant:${hydra:job.override_dirname}}/seed=${seed}
   sweep:
     dir: ${results_root}/${experiment_name}
-    subdir: ${env.name}/${method}/seed=${seed}
+    subdir: ${env.name}/${method}/${eeslam_variant:${hydra:job.override_dirname}}/seed=${seed}
   job:
     chdir: false
+    config:
+      override_dirname:
+        exclude_keys: [env, method, seed, experiment, +experiment, experiment_name, results_root,
+                       progress, figure, force]
+  callbacks:
+    score:
+      _target_: eeslam.cli.callbacks.ScoreAfterMultirun

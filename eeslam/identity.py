@@ -34,6 +34,8 @@ KEY_LENGTH = 10
 
 def _plain(value: Any) -> Any:
     """Plain-JSON form of a resolved config value (floats kept exactly, non-finite as text)."""
+    if OmegaConf.is_config(value):
+        value = OmegaConf.to_container(value, resolve=True)
     if isinstance(value, Mapping):
         return {str(k): _plain(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
@@ -106,3 +108,57 @@ def describe_diff(keys: list[str], limit: int = 6) -> str:
     """``"a.b, c (and 3 more)"`` for a one-line message."""
     head = ", ".join(keys[:limit])
     return head + (f" (and {len(keys) - limit} more)" if len(keys) > limit else "")
+
+
+# ----------------------------------------------------------------------------- run folders
+#: Overrides that name a run's place rather than a variant (the env/method/seed levels of the
+#: folder, the experiment) and so stay out of the readable variant name.
+PLACE_KEYS: frozenset[str] = frozenset({"env", "method", "seed", "experiment", "+experiment",
+                                        "experiment_name", "results_root"})
+#: Longest readable part of a variant folder name (the key after it keeps it unique).
+LABEL_MAX_CHARS = 64
+_UNSAFE = str.maketrans({"/": "_", "\\": "_", " ": "", "'": "", '"': "", "\n": ""})
+
+
+def variant_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
+    """The settings that name a *variant*: everything but the seed (seeds of one variant are
+    the samples of one table row)."""
+    return {k: v for k, v in settings.items() if k != "seed"}
+
+
+def variant_label(overrides: Iterable[str]) -> str:
+    """A readable name from command-line overrides (Hydra's ``override_dirname`` idea): the
+    overrides that are neither a place key nor presentation, sorted, joined by ``,``."""
+    keep = []
+    for ov in overrides:
+        key = ov.split("=", 1)[0].lstrip("+~")
+        if key in PLACE_KEYS or ov.split("=", 1)[0] in PLACE_KEYS or key in PRESENTATION_KEYS \
+                or key.split(".", 1)[0] in PRESENTATION_KEYS:
+            continue
+        keep.append(ov)
+    return ",".join(sorted(keep))
+
+
+def variant_name(settings: Mapping[str, Any], label: str = "") -> str:
+    """The variant folder name: ``<label>,<key>`` (``<key>`` alone without a label), where
+    ``key`` is :func:`settings_key` of :func:`variant_settings`."""
+    key = settings_key(variant_settings(settings))
+    safe = label.translate(_UNSAFE)[:LABEL_MAX_CHARS]
+    return f"{safe},{key}" if safe else key
+
+
+def _variant_resolver(label: str = "", *, _root_: DictConfig) -> str:
+    """``${eeslam_variant:${hydra:job.override_dirname}}`` in ``hydra.run.dir`` / ``sweep.subdir``:
+    the variant folder name of the job's own config (the ``hydra`` node left out)."""
+    plain = {}
+    for key in _root_:
+        if str(key) in PRESENTATION_KEYS:
+            continue
+        node = _root_[key]
+        plain[str(key)] = (OmegaConf.to_container(node, resolve=True)
+                           if OmegaConf.is_config(node) else node)
+    overrides = [o for o in str(label or "").split(",") if o]
+    return variant_name(settings_of(plain), variant_label(overrides))
+
+
+OmegaConf.register_new_resolver("eeslam_variant", _variant_resolver, replace=True)

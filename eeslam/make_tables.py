@@ -1,15 +1,18 @@
-"""The ``make tables`` pipeline: sweep → Tables 3–4 + claims → audit → figures → REPORT.md.
+"""The ``make tables`` pipeline: runs → scores → Tables 3–4 + claims → audit → figures → report.
 
 Stages (each a subprocess, so that one failing stage is reported and the others still run):
 
-1. ``sweep``   — ``python -m eeslam.sweep paper --seeds N --workers W`` (MC first; finished
-   runs are skipped, so re-running ``make tables`` resumes);
-2. ``tables``  — ``eeslam-tables results/paper --out paper_tables --allow-missing``
-   (Tables 3–4 beside the published values, and ``claims.md``; a missing run is marked, never
+1. ``runs``    — ``eeslam-run -m +experiment=paper seed=range(0,N) hydra.launcher.n_jobs=W``:
+   one plain Hydra multirun (finished runs of the same settings are skipped, so re-running
+   ``make tables`` resumes);
+2. ``score``   — ``eeslam-score results/paper`` (Table 3's map quality against the MC run of
+   the same env and seed and against the ground truth, after all runs);
+3. ``tables``  — ``eeslam-tables results/paper --out paper_tables --allow-missing``
+   (Tables 3–4 beside the published values, and ``claims.md``; a failed run is named, never
    a silent gap);
-3. ``audit``   — ``eeslam-audit``, saved to ``paper_tables/audit.md``;
-4. ``figures`` — ``python -m eeslam.figures results/paper --out paper_tables``;
-5. ``report``  — ``paper_tables/REPORT.md`` (this module) shows all of it together, with a
+4. ``audit``   — ``eeslam-audit``, saved to ``paper_tables/audit.md``;
+5. ``figures`` — ``python -m eeslam.figures results/paper --out paper_tables``;
+6. ``report``  — ``paper_tables/REPORT.md`` (this module) shows all of it together, with a
    status line per stage: a piece that is missing or failed is said so plainly.
 
 ``python -m eeslam.make_tables [--seeds N] [--workers W]``; exit code 0 only when every stage
@@ -30,7 +33,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from eeslam.paths import REPO_ROOT
-from eeslam.recording import atomic_write_text, git_sha
+from eeslam.recording import atomic_write_text, failure_reason, git_sha, is_finished
 
 
 @dataclass(frozen=True)
@@ -82,22 +85,34 @@ def _include(path: Path, fallback: str) -> str:
     return "\n".join("##" + ln if ln.startswith("#") else ln for ln in lines) + "\n"
 
 
-def _sweep_section(results: Path) -> str:
-    status = _read_json(results / "sweep.json")
-    if not status:
-        return "_No sweep record (`sweep.json`) — the sweep did not run._\n"
-    jobs = status.get("jobs", [])
-    counts: dict[str, int] = {}
-    for j in jobs:
-        counts[j["status"]] = counts.get(j["status"], 0) + 1
-    lines = [f"{len(jobs)} of {status.get('n_jobs')} runs, {status.get('workers')} workers, "
-             f"{status.get('wall_s', 0.0):.0f} s: "
-             + ", ".join(f"{n} {s}" for s, n in sorted(counts.items())), ""]
-    bad = [j for j in jobs if j["status"] not in ("done", "skipped")]
+def run_status(results: Path) -> dict[str, list[tuple[str, str]]]:
+    """Every run folder below ``results`` by what is on disk: ``done`` / ``failed`` (with the
+    ``FAILED`` reason) / ``unfinished``, as ``(relative folder, reason)``."""
+    out: dict[str, list[tuple[str, str]]] = {"done": [], "failed": [], "unfinished": []}
+    if not results.is_dir():
+        return out
+    for d in sorted(p for p in results.rglob("seed=*") if p.is_dir()):
+        rel = d.relative_to(results).as_posix()
+        if is_finished(d):
+            out["done"].append((rel, ""))
+        elif (reason := failure_reason(d)) is not None:
+            out["failed"].append((rel, reason))
+        else:
+            out["unfinished"].append((rel, "no DONE"))
+    return out
+
+
+def _runs_section(results: Path) -> str:
+    status = run_status(results)
+    total = sum(len(v) for v in status.values())
+    if total == 0:
+        return "_No run folder below the results folder — the runs did not start._\n"
+    lines = [f"{total} run folders in `{results}`: "
+             + ", ".join(f"{len(v)} {k}" for k, v in status.items()), ""]
+    bad = status["failed"] + status["unfinished"]
     if bad:
-        lines += ["| run | status | reason |", "|---|---|---|"]
-        lines += [f"| {j['label']} | {j['status']} | {str(j.get('error') or '')[:200]} |"
-                  for j in bad]
+        lines += ["| run | reason |", "|---|---|"]
+        lines += [f"| {rel} | {why[:200]} |" for rel, why in bad]
     return "\n".join(lines) + "\n"
 
 
@@ -131,8 +146,8 @@ def write_report(out: Path, results: Path, stages: Sequence[StageResult], argv: 
         "`paper_tables/published/`.",
         "",
         "## Pipeline", "", *rows, "",
-        "## Sweep", "", _sweep_section(results),
-        "## Table 3 — map quality against the MC reference map", "",
+        "## Runs", "", _runs_section(results),
+        "## Table 3 — map quality", "",
         _include(out / "table3.md", "table3.md was not written (see the pipeline table)"),
         "## Table 4 — path length, time, completeness, cost", "",
         _include(out / "table4.md", "table4.md was not written (see the pipeline table)"),
@@ -150,18 +165,19 @@ def write_report(out: Path, results: Path, stages: Sequence[StageResult], argv: 
 
 def run_pipeline(experiment: str = "paper", seeds: int | None = None, workers: int = 2,
                  out: Path = Path("paper_tables"), results_root: Path = Path("results"),
-                 skip_sweep: bool = False) -> tuple[list[StageResult], Path]:
+                 skip_runs: bool = False) -> tuple[list[StageResult], Path]:
     """Run every stage; return the stage results and the report's path."""
     out.mkdir(parents=True, exist_ok=True)
     results = results_root / experiment
     stages: list[StageResult] = []
-    if not skip_sweep:
-        sweep_args = [experiment, "--workers", str(workers),
-                      f"results_root={results_root}"]
+    if not skip_runs:
+        run_args = ["-m", f"+experiment={experiment}", f"hydra.launcher.n_jobs={workers}",
+                    f"results_root={results_root}"]
         if seeds is not None:
-            sweep_args += ["--seeds", str(seeds)]
-        stages.append(_python_module_stage("sweep", "eeslam.sweep", sweep_args, None,
+            run_args.append(f"seed=range(0,{int(seeds)})")
+        stages.append(_python_module_stage("runs", "eeslam.cli.run", run_args, None,
                                            inherit_output=True))
+    stages.append(_python_module_stage("score", "eeslam.cli.score", [str(results)], None))
     stages.append(_python_module_stage("tables", "eeslam.cli.tables", [
         str(results), "--out", str(out), "--allow-missing"], None))
     audit = _python_module_stage("audit", "eeslam.cli.audit", [], out / "audit.txt")
@@ -192,11 +208,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--out", type=Path, default=Path("paper_tables"))
     parser.add_argument("--results", type=Path, default=Path("results"))
-    parser.add_argument("--skip-sweep", action="store_true", help="tables from existing runs")
+    parser.add_argument("--skip-runs", action="store_true", help="tables from existing runs")
     args = parser.parse_args(argv)
     t0 = time.perf_counter()
     stages, path = run_pipeline(args.experiment, args.seeds, args.workers, args.out,
-                                args.results, args.skip_sweep)
+                                args.results, args.skip_runs)
     print(f"\nmake tables: {time.perf_counter() - t0:.0f} s; report: {path}")
     for s in stages:
         print(f"  {s.name:<8} {s.status:<8} {s.wall_s:6.0f} s  {s.note}")

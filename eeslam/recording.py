@@ -11,9 +11,11 @@ Contents (every file written atomically: a temporary file in the same folder, th
 ``traj_est_online.tum`` the estimate the policy saw at each step
 ``steps.csv``          per-step record: time, poses, action, reward, completeness, phase
 ``map.pgm/map.yaml``   the final SLAM map in ROS map_server format
+``world.pgm/world.yaml`` the world's ground-truth map on the same grid (a scoring reference)
 ``metrics.json``       run metrics (``eeslam.metrics.run_metrics``) plus the run's facts
 ``run.log``            the run's log
 ``DONE``               written last; a folder is *finished* iff ``metrics.json`` and ``DONE`` exist
+``FAILED``             instead of ``DONE`` when the run raised or could not be scored: one line
 =====================  ==========================================================================
 
 A run that is killed at any moment leaves either a finished folder or one without ``DONE`` that
@@ -46,7 +48,7 @@ from eeslam.world.ros_map import read_ros_map, write_ros_map
 log = logging.getLogger(__name__)
 
 DONE = "DONE"
-FAILED = "FAILED"  # written by the sweep driver / eeslam-run -m when a run raised
+FAILED = "FAILED"  # written when a run raised or its metrics are unusable; the one-line reason
 METRICS = "metrics.json"
 #: Packages whose versions every run records.
 TRACKED_PACKAGES: tuple[str, ...] = (
@@ -59,6 +61,32 @@ TRACKED_PACKAGES: tuple[str, ...] = (
 def is_finished(run_dir: Path) -> bool:
     """A run folder is finished iff both ``metrics.json`` and ``DONE`` exist."""
     return (run_dir / METRICS).is_file() and (run_dir / DONE).is_file()
+
+
+def mark_failed(run_dir: Path, reason: str) -> None:
+    """Write ``FAILED`` holding ``reason`` on one line (the folder stays unfinished)."""
+    run_dir.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(run_dir / FAILED, " ".join(str(reason).split()) + "\n")
+
+
+def failure_reason(run_dir: Path) -> str | None:
+    """The one-line reason in ``FAILED``, or ``None`` when the run did not fail."""
+    try:
+        return (run_dir / FAILED).read_text(encoding="utf-8", errors="replace").strip() or "?"
+    except OSError:
+        return None
+
+
+def non_finite_fields(node: Any, prefix: str = "") -> list[str]:
+    """Dotted paths of every NaN or infinite float in a metrics tree (``None`` is fine)."""
+    if isinstance(node, dict):
+        return [p for k, v in node.items()
+                for p in non_finite_fields(v, f"{prefix}.{k}" if prefix else str(k))]
+    if isinstance(node, list | tuple):
+        return [p for i, v in enumerate(node) for p in non_finite_fields(v, f"{prefix}[{i}]")]
+    if isinstance(node, float) and not np.isfinite(node):
+        return [prefix or "<root>"]
+    return []
 
 
 def read_metrics(run_dir: Path) -> dict[str, Any]:
@@ -159,9 +187,14 @@ def slam_trajectory(episode: EpisodeRecord, fallback: np.ndarray) -> np.ndarray:
 
 def write_tum(path: Path, traj: np.ndarray) -> None:
     """Write a TUM file (:func:`eeslam.metrics.tum.write_tum`) atomically."""
-    tmp = path.with_name(f".{path.name}.part")
-    tum.write_tum(tmp, np.asarray(traj, dtype=np.float64))
-    os.replace(tmp, path)
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        tum.write_tum(tmp, np.asarray(traj, dtype=np.float64))
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 # ----------------------------------------------------------------------------- maps

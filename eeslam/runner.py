@@ -2,15 +2,17 @@
 
 The runner is orchestration only: it builds the pieces with :mod:`eeslam.factory`, drives them
 with the one loop :func:`eeslam.rollout.run_episode`, and records the result with
-:mod:`eeslam.recording` and the metrics package. ``eeslam-run`` (a thin ``@hydra.main``), the
-sweep driver (:mod:`eeslam.sweep`) and the tests (through ``compose``) all call it.
+:mod:`eeslam.recording` and the metrics package. ``eeslam-run`` (a thin ``@hydra.main``) and the
+tests (through ``compose``) call it.
 
-Map quality (Table 3) is scored against the *reference map*: the map of the reference method
-(``cfg.reference_method``, default ``MC``) for the same experiment, environment and seed, i.e.
-``<results_root>/<experiment>/<env>/MC/seed=<k>/map.yaml``. The reference run's own map is its
-reference (MSE 0, SSIM 1, as the paper's MC rows). When the reference run is not finished yet the
-run is recorded without map-quality metrics and says so (``run.reference_map: null``); the sweep
-driver therefore runs the reference method first.
+A run stands alone: it writes its own map, trajectories, the world's ground-truth map
+(``world.pgm``) and the metrics that need only itself. Map quality against another run (Table 3's
+MC reference) is a later stage, :mod:`eeslam.report.scoring` (``eeslam-score``).
+
+A run's folder is named by its settings (:mod:`eeslam.identity`):
+``<results_root>/<experiment>/<env>/<method>/<variant>/seed=<k>``. A finished folder is reused
+only when its stored settings equal the requested ones; a run that raises leaves ``FAILED`` with
+the one-line reason.
 """
 
 from __future__ import annotations
@@ -25,16 +27,30 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from eeslam import factory
+from eeslam.errors import EeslamInputError
+from eeslam.identity import (
+    describe_diff,
+    settings_diff,
+    settings_key,
+    settings_of,
+    stored_settings,
+    variant_label,
+    variant_name,
+    variant_settings,
+)
 from eeslam.recording import (
     RunRecorder,
     is_finished,
-    read_map,
+    mark_failed,
+    non_finite_fields,
     read_metrics,
     run_meta,
+    write_map,
 )
 from eeslam.rollout import run_episode
-from eeslam.types import EpisodeRecord, OccupancyGrid, Pose2D, StepRecord
+from eeslam.types import FREE, OCCUPIED, UNKNOWN, EpisodeRecord, OccupancyGrid, Pose2D, StepRecord
 from eeslam.world.base import World
+from eeslam.world.coverage import explorable_mask
 
 log = logging.getLogger(__name__)
 
@@ -45,45 +61,35 @@ def _slam_name(cfg: DictConfig) -> str:
     return str(node.get("name") or str(node.get("_target_", "?")).rsplit(".", 1)[-1])
 
 
-def run_dir_of(cfg: DictConfig, results_root: str | Path | None = None) -> Path:
-    """``<results_root>/<experiment>/<env>/<method>/seed=<k>`` of a config."""
+def run_dir_of(cfg: DictConfig, results_root: str | Path | None = None,
+               overrides: list[str] | tuple[str, ...] = ()) -> Path:
+    """``<results_root>/<experiment>/<env>/<method>/<variant>/seed=<k>`` of a config, where
+    ``<variant>`` names its settings (:func:`eeslam.identity.variant_name`; ``overrides`` give
+    the readable part, as Hydra's ``override_dirname`` does under ``eeslam-run``)."""
     root = Path(results_root if results_root is not None else cfg.get("results_root", "results"))
-    return root / str(cfg.experiment_name) / str(cfg.env.name) / factory.method_name(cfg) / (
-        f"seed={int(cfg.seed)}"
-    )
+    variant = variant_name(settings_of(cfg), variant_label(overrides))
+    return (root / str(cfg.experiment_name) / str(cfg.env.name) / factory.method_name(cfg)
+            / variant / f"seed={int(cfg.seed)}")
 
 
-def reference_map_path(cfg: DictConfig) -> Path | None:
-    """The reference run's ``map.yaml`` in the results layout (same results root, experiment,
-    environment and seed; method ``cfg.reference_method``); ``None`` when the run is itself the
-    reference or no reference method is configured."""
-    ref_method = cfg.get("reference_method", "MC")
-    if not ref_method or str(ref_method) == factory.method_name(cfg):
-        return None
-    root = Path(str(cfg.get("results_root", "results")))
-    return root / str(cfg.experiment_name) / str(cfg.env.name) / str(ref_method) / (
-        f"seed={int(cfg.seed)}") / "map.yaml"
-
-
-def _load_reference(cfg: DictConfig, own_map: OccupancyGrid) -> tuple[
-    OccupancyGrid | None, str | None
-]:
-    path = reference_map_path(cfg)
-    if path is None:
-        if cfg.get("reference_method", "MC"):
-            return own_map, "self"
-        return None, None
-    if not is_finished(path.parent) or not path.is_file():
-        log.warning("reference run %s is not finished: no map-quality metrics", path.parent)
-        return None, None
-    return read_map(path), str(path)
+def _reuse_or_refuse(run_dir: Path, settings: dict[str, Any]) -> bool:
+    """``True`` when ``run_dir`` holds a finished run of exactly ``settings`` (skip it); raises
+    when it holds a finished run of other settings (nothing is overwritten silently)."""
+    if not is_finished(run_dir):
+        return False
+    stored = stored_settings(run_dir / "config.yaml")
+    if stored == settings:
+        return True
+    diff = ["config.yaml unreadable"] if stored is None else settings_diff(stored, settings)
+    raise EeslamInputError(run_dir, "config.yaml",
+                           f"holds a finished run with other settings ({describe_diff(diff)}); "
+                           "choose another folder or pass force=true to replace it")
 
 
 def compute_metrics(
     arrays: dict[str, np.ndarray],
     episode: EpisodeRecord,
     world: World,
-    reference: OccupancyGrid | None,
     phases: list[str],
     phase_maps: dict[str, OccupancyGrid] | None = None,
 ) -> tuple[dict[str, Any], str | None]:
@@ -105,7 +111,6 @@ def compute_metrics(
         arrays["traj_est"],
         episode.final_map,
         world,
-        reference_map=reference,
         collided=any(s.collided for s in episode.steps),
         termination=episode.termination,
         phases=phases,
@@ -188,37 +193,75 @@ def run_one(
     out_dir
         The run folder; default :func:`run_dir_of` (the Hydra run dir under ``eeslam-run``).
     overrides
-        The command-line overrides, recorded in ``meta.json``.
+        The command-line overrides, recorded in ``meta.json`` (and the readable variant name).
     force
         Re-run even when the folder is finished (default ``cfg.force``, else ``False``).
     bar_position
-        tqdm line of the per-run progress bar (the sweep driver gives each worker one).
+        tqdm line of the per-run progress bar.
 
     Returns
     -------
     dict
-        The content of ``metrics.json``. A finished folder is not run again: its metrics are read
-        back and returned with ``run.skipped = True``.
+        The content of ``metrics.json``. A finished folder of the same settings is not run
+        again: its metrics are read back and returned with ``run.skipped = True``.
+
+    Raises
+    ------
+    EeslamInputError
+        Bad input, or a finished run of *other* settings in the folder (without ``force``).
+        Any exception leaves ``FAILED`` in the folder with its one-line reason.
     """
-    run_dir = Path(out_dir) if out_dir is not None else run_dir_of(cfg)
+    overrides = list(overrides or [])
+    run_dir = Path(out_dir) if out_dir is not None else run_dir_of(cfg, overrides=overrides)
     force = bool(cfg.get("force", False)) if force is None else force
-    if is_finished(run_dir) and not force:
-        log.info("finished already, skipped: %s", run_dir)
+    settings = settings_of(cfg)
+    if not force and _reuse_or_refuse(run_dir, settings):
+        log.info("finished already with the same settings, skipped: %s", run_dir)
         metrics = read_metrics(run_dir)
         metrics.setdefault("run", {})["skipped"] = True
         return metrics
     recorder = RunRecorder(run_dir)
     recorder.start(OmegaConf.to_yaml(cfg, resolve=True), run_meta(overrides))
     with recorder.capture_log():
-        return _run_and_record(cfg, run_dir, recorder, bar_position)
+        try:
+            return _run_and_record(cfg, settings, overrides, run_dir, recorder, bar_position)
+        except Exception as exc:
+            mark_failed(run_dir, f"{type(exc).__name__}: {exc}")
+            raise
+
+
+def _run_facts(cfg: DictConfig, settings: dict[str, Any], overrides: list[str],
+               episode: EpisodeRecord, wall_s: float) -> dict[str, Any]:
+    """The ``run`` block of ``metrics.json``: what ran, how it ended, under which settings."""
+    method = factory.method_name(cfg)
+    return {
+        "experiment": str(cfg.experiment_name),
+        "env": str(cfg.env.name),
+        "method": method,
+        "agent": str(cfg.agent.get("name", "")),
+        "slam": _slam_name(cfg),
+        "seed": int(cfg.seed),
+        "variant": variant_name(settings, variant_label(overrides)),
+        "variant_label": variant_label(overrides),
+        "variant_key": settings_key(variant_settings(settings)),
+        "settings_key": settings_key(settings),
+        "termination": episode.termination,
+        "n_steps": len(episode.steps),
+        "max_steps": int(cfg.get("max_steps", 2000)),
+        "t_end_s": float(episode.steps[-1].t_s) if episode.steps else 0.0,
+        "final_completeness": float(episode.steps[-1].completeness) if episode.steps else 0.0,
+        "collided": any(s.collided for s in episode.steps),
+        "wall_s": wall_s,
+        "skipped": False,
+    }
 
 
 def _run_and_record(
-    cfg: DictConfig, run_dir: Path, recorder: RunRecorder, bar_position: int | None
+    cfg: DictConfig, settings: dict[str, Any], overrides: list[str], run_dir: Path,
+    recorder: RunRecorder, bar_position: int | None,
 ) -> dict[str, Any]:
     t0 = time.perf_counter()
-    method = factory.method_name(cfg)
-    label = f"{cfg.env.name}/{method}/seed={int(cfg.seed)}"
+    label = f"{cfg.env.name}/{factory.method_name(cfg)}/seed={int(cfg.seed)}"
     log.info("run %s -> %s", label, run_dir)
     world = factory.build_world(cfg.env)
     env = factory.build_env(cfg, world=world)
@@ -231,35 +274,33 @@ def _run_and_record(
         episode = run_episode(env, policy, rng, int(cfg.get("max_steps", 2000)), on_step=observer)
     wall_s = time.perf_counter() - t0
     arrays = recorder.write_episode(episode, _initial_pose(env, world))
+    write_map(run_dir, world_truth_map(world), stem="world")
     phases = arrays["phases"]
-    reference, ref_path = _load_reference(cfg, episode.final_map)
-    metrics, error = compute_metrics(arrays, episode, world, reference, phases,
-                                     observer.phase_maps)
+    metrics, error = compute_metrics(arrays, episode, world, phases, observer.phase_maps)
     figure_error = None
     if bool(cfg.get("figure", True)):
         figure_error = _run_figure(run_dir, world, episode, arrays,
                                    f"{label} ({_slam_name(cfg)})", phases)
-    metrics["run"] = {
-        "experiment": str(cfg.experiment_name),
-        "env": str(cfg.env.name),
-        "method": method,
-        "agent": str(cfg.agent.get("name", "")),
-        "slam": _slam_name(cfg),
-        "seed": int(cfg.seed),
-        "termination": episode.termination,
-        "n_steps": len(episode.steps),
-        "t_end_s": float(episode.steps[-1].t_s) if episode.steps else 0.0,
-        "final_completeness": float(episode.steps[-1].completeness) if episode.steps else 0.0,
-        "collided": any(s.collided for s in episode.steps),
-        "wall_s": wall_s,
-        "reference_map": ref_path,
-        "metrics_error": error,
-        "figure_error": figure_error,
-        "skipped": False,
-    }
+    metrics["run"] = _run_facts(cfg, settings, overrides, episode, wall_s)
+    metrics["run"].update(metrics_error=error, figure_error=figure_error)
+    bad = non_finite_fields(metrics)
+    if error is None and bad:
+        error = f"non-finite metrics: {', '.join(bad[:5])}"
     recorder.finish(metrics, complete=error is None)
     if error is not None:
+        mark_failed(run_dir, error)
         log.error("run %s left unfinished: %s", label, error)
     log.info("run %s: %s after %d steps, %.1f s wall", label, episode.termination,
              len(episode.steps), wall_s)
     return metrics
+
+
+def world_truth_map(world: World) -> OccupancyGrid:
+    """The world's ground-truth map on its own grid, in the SLAM maps' values: explorable free
+    cells free, the walls that bound them occupied, everything else (outside the building,
+    unreachable pockets) unknown — the map a perfect exploration would end with."""
+    mask = explorable_mask(world)
+    data = np.full(world.spec.shape, UNKNOWN, dtype=np.int8)
+    data[mask & ~world.occupied] = FREE
+    data[mask & world.occupied] = OCCUPIED
+    return OccupancyGrid(data, world.spec)

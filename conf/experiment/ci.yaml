@@ -8,7 +8,6 @@ defaults:
   - override /hydra/launcher: local
 
 experiment_name: ci
-reference_method: MC
 max_steps: 1500           # 300 s simulated
 progress: false
 

@@ -2,11 +2,10 @@
 # The paper's protocol (Zhao & Hwang 2024, §4): Env-1/2/3 x {MC, FD, DDS, Ours} x seeds, each
 # method on the SLAM backend the paper paired it with (conf/method/: MC and Ours on graph SLAM,
 # FD and DDS on the particle filter). Ours' one run yields both of Table 4's rows
-# (Explor/Exploit) through its per-phase metrics.
+# (Explor/Exploit) through its per-phase metrics. One plain multirun on any launcher; every run
+# stands alone and Table 3's map scores are computed after the last job (eeslam-score):
 #
-#   python -m eeslam.sweep paper --seeds 3 --workers 2   # what `make tables SEEDS=3` runs
-#   eeslam-run -m +experiment=paper method=MC            # or with Hydra: the reference maps ...
-#   eeslam-run -m +experiment=paper                      # ... then the rest (MC is skipped)
+#   eeslam-run -m +experiment=paper seed=0,1,2           # what `make tables SEEDS=3` runs
 #
 # Crossings are overrides, written to their own experiment folder, e.g. every method on graph
 # SLAM:   eeslam-run -m +experiment=paper slam=graph experiment_name=paper_graph
@@ -15,7 +14,6 @@ defaults:
   - override /hydra/launcher: local
 
 experiment_name: paper
-reference_method: MC
 max_steps: 9000           # 1800 s simulated: above every Table 4 time (max 1489 s, MC in Env-3)
 
 hydra:

@@ -4,7 +4,7 @@
 # the policies from SLAM error (Table 4's path, time and completeness; Table 3 then compares
 # each method's map with the MC map under perfect poses) and runs in minutes where the paired
 # SLAM backends take far longer on 2 cores (README, "Sweeps and launchers").
-#   make tables EXPERIMENT=paper_oracle      or   python -m eeslam.sweep paper_oracle
+#   make tables EXPERIMENT=paper_oracle      or   eeslam-run -m +experiment=paper_oracle
 defaults:
   - paper
 

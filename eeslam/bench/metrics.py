@@ -103,7 +103,7 @@ def run(out_dir: str | Path = "results/bench", repeats: int = 3, seed: int = 0) 
                                   "yaw_deg": 0.0},
         "map_quality_report_ms": _ms(lambda: mq.map_quality_report(est, ref), repeats),
         "run_metrics_ms": _ms(lambda: compute_run_metrics(
-            traj, est_traj, est, world, reference_map=ref, phases=phases,
+            traj, est_traj, est, world, phases=phases,
             completeness_trace=np.linspace(0, 1, n)), repeats),
         "map": "300 x 180 cells (15 m x 9 m at 0.05 m), 11 rotations x 441 shifts",
         "machine": f"{platform.machine()} {os.cpu_count()} cpus",

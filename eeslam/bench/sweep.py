@@ -54,7 +54,7 @@ def time_sweep(workers: int, results_root: Path, n_runs: int, max_steps: int,
                           timeout=timeout_s)
     wall = time.perf_counter() - t0
     folder = results_root / f"bench_w{workers}" / "env1" / "MC"
-    finished = sum(is_finished(folder / f"seed={k}") for k in range(n_runs))
+    finished = sum(is_finished(d) for d in folder.rglob("seed=*"))
     if proc.returncode != 0:
         log.error("sweep with %d workers failed: %s", workers, proc.stderr[-2000:])
     return {"workers": workers, "wall_s": wall, "runs_finished": finished,

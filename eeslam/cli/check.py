@@ -1,8 +1,9 @@
 """``eeslam-check RESULTS_DIR [--thresholds FILE]``: the CI regression gate.
 
-Reads every run folder under ``RESULTS_DIR`` (``<env>/<method>/seed=<k>/metrics.json``) and the
-bounds of ``conf/thresholds.yaml``; exits 1 naming *every* violated bound, 0 when all hold, 2 on
-bad input (a missing or malformed file). The thresholds file::
+Reads every finished run under ``RESULTS_DIR`` (``<env>/<method>/<variant>/seed=<k>/``, with the
+map scores of ``scores.json``, computed first when missing or stale) and the bounds of
+``conf/thresholds.yaml``; exits 1 naming *every* violated bound and every failed run, 0 when all
+hold, 2 on bad input (a missing or malformed file, a non-finite number). The thresholds file::
 
     experiments:
       ci:                         # the experiment name (run.experiment in metrics.json)
@@ -16,12 +17,15 @@ bad input (a missing or malformed file). The thresholds file::
 
 Every (env, method) named explicitly must have at least one finished run (a run that silently
 failed must not pass the gate). A bound on a metric that is ``null`` in a run is a violation.
+Any experiment with a section in the file is checked; a ``"*"`` section applies to experiments
+without one. ``ssim``/``mse``/``psnr_db`` are the scores against the MC reference in the [0, 1]
+convention; every other score is at ``scores.<mc|truth>.<name>`` (e.g.
+``scores.truth.ssim_map_server``).
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from collections.abc import Mapping, Sequence
@@ -33,6 +37,8 @@ import yaml
 
 from eeslam.errors import EeslamInputError
 from eeslam.paths import REPO_ROOT
+from eeslam.report.results import load_results
+from eeslam.report.scoring import read_scores, score_results
 
 DEFAULT_THRESHOLDS = REPO_ROOT / "conf" / "thresholds.yaml"
 WILDCARD = "*"
@@ -78,27 +84,30 @@ def load_thresholds(path: Path) -> dict[str, Any]:
                     if not isinstance(bound, dict) or not set(bound) <= {"min", "max"} or not bound:
                         raise EeslamInputError(path, field, "must be {min: x} and/or {max: y}")
                     for k, v in bound.items():
-                        if not isinstance(v, int | float) or isinstance(v, bool):
-                            raise EeslamInputError(path, f"{field}.{k}", f"not a number: {v!r}")
+                        if (not isinstance(v, int | float) or isinstance(v, bool)
+                                or not math.isfinite(float(v))):
+                            raise EeslamInputError(path, f"{field}.{k}",
+                                                   f"not a finite number: {v!r}")
     return doc
 
 
-def read_runs(results_dir: Path) -> list[RunMetrics]:
-    """Every finished run (``metrics.json`` + ``DONE``) under ``results_dir``."""
+def read_runs(results_dir: Path) -> tuple[list[RunMetrics], list[str]]:
+    """Every finished run under ``results_dir`` (map scores merged in) and the folders that
+    failed or never finished (``"<folder>: <reason>"``)."""
+    score_results(results_dir)
+    rs = load_results(results_dir, allow_missing=False)
+    scores = read_scores(results_dir)
     runs = []
-    for mpath in sorted(Path(results_dir).rglob("metrics.json")):
-        if not (mpath.parent / "DONE").is_file():
-            continue
-        try:
-            m = json.loads(mpath.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError) as exc:
-            raise EeslamInputError(mpath, "file", f"malformed metrics.json: {exc}") from None
+    for r in rs.runs:
+        m = dict(r.metrics)
+        rel = r.path.relative_to(results_dir).as_posix()
+        m["scores"] = {ref: (scores.get(ref, {}).get(rel) or {}).get("scores") or {}
+                       for ref in ("mc", "truth")}
         run = m.get("run") or {}
-        d = mpath.parent
-        runs.append(RunMetrics(str(run.get("env", d.parent.parent.name)),
-                               str(run.get("method", d.parent.name)),
-                               int(run.get("seed", 0)), d, m))
-    return runs
+        runs.append(RunMetrics(str(run.get("env", r.scenario)), r.base_method or r.method,
+                               r.seed, r.path, m))
+    problems = [f"{folder}: {why}" for _, _, folder, why in rs.skipped]
+    return runs, problems
 
 
 def metric_value(metrics: Mapping[str, Any], dotted: str) -> object:
@@ -122,7 +131,7 @@ def _bounds_for(exp_node: Mapping[str, Any], env: str, method: str) -> dict[str,
 def _check_bound(value: object, bound: Mapping[str, float]) -> str | None:
     if isinstance(value, bool):
         value = int(value)
-    if not isinstance(value, int | float) or math.isnan(float(value)):
+    if not isinstance(value, int | float) or not math.isfinite(float(value)):
         return " and ".join(f"{k} {v}" for k, v in bound.items())
     if "min" in bound and float(value) < float(bound["min"]):
         return f"min {bound['min']}"
@@ -134,15 +143,17 @@ def _check_bound(value: object, bound: Mapping[str, float]) -> str | None:
 def check_results(results_dir: Path, thresholds: Mapping[str, Any],
                   experiment: str | None = None) -> list[Violation]:
     """Every violated bound of the runs under ``results_dir`` (an experiment folder)."""
-    runs = read_runs(results_dir)
+    runs, problems = read_runs(results_dir)
     exp = experiment or (str(runs[0].metrics.get("run", {}).get("experiment"))
                          if runs else Path(results_dir).name)
     exps = thresholds["experiments"]
-    if exp not in exps:
+    if exp not in exps and WILDCARD not in exps:
         raise EeslamInputError(None, f"experiments.{exp}",
-                               f"no thresholds for experiment {exp!r} (have {sorted(exps)})")
-    exp_node = exps[exp] or {}
-    violations: list[Violation] = []
+                               f"no thresholds for experiment {exp!r} (have {sorted(exps)}; "
+                               f"add a section for it or a \"*\" one)")
+    exp_node = exps.get(exp, exps.get(WILDCARD)) or {}
+    violations = [Violation(p.split(": ", 1)[0], "run", "finished", p.split(": ", 1)[-1])
+                  for p in problems]
     for env, methods in exp_node.items():
         for method in methods or {}:
             if WILDCARD in (env, method):
@@ -176,7 +187,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except EeslamInputError as exc:
         print(f"eeslam-check: error: {exc}", file=sys.stderr)
         return 2
-    n_runs = len(read_runs(args.results_dir))
+    n_runs = len(read_runs(args.results_dir)[0])
     if violations:
         print(f"eeslam-check: {len(violations)} violated bound(s) in {n_runs} run(s):")
         for v in violations:

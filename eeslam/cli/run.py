@@ -5,10 +5,12 @@ Examples
 ``eeslam-run env=env2 agent=frontier slam=rbpf seed=0``
     one run, written to ``results/adhoc/env2/FD/seed=0`` (``hydra.run.dir=DIR`` moves it);
 ``eeslam-run -m +experiment=paper``
-    the paper's protocol as a multirun (see README, "Sweeps and launchers").
+    the paper's protocol as one multirun on any launcher, scored when every job has returned
+    (see README, "Sweeps and launchers").
 
 Bad input (a map, a checkpoint, a config value) ends the command with exit code 2 and a
-one-line message; so does a config that Hydra cannot compose.
+one-line message; so does a config that Hydra cannot compose. In a multirun a failing job
+leaves ``FAILED`` in its folder and the others go on; the command then exits 1 naming it.
 """
 
 from __future__ import annotations
@@ -25,9 +27,11 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
 
+from eeslam.cli.callbacks import ScoreAfterMultirun
+from eeslam.cli.processes import exit_on_sigterm, terminate_descendants
 from eeslam.errors import EeslamInputError
 from eeslam.paths import REPO_ROOT
-from eeslam.recording import atomic_write_text
+from eeslam.recording import is_finished, mark_failed
 from eeslam.runner import run_one
 
 log = logging.getLogger("eeslam.cli.run")
@@ -46,16 +50,23 @@ def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
     outcome.started = True
     hc = HydraConfig.get()
     out_dir = Path(hc.runtime.output_dir)
+    multirun = hc.mode == RunMode.MULTIRUN
     try:
         return run_one(cfg, out_dir=out_dir, overrides=list(hc.overrides.task))
     except (EeslamInputError, OmegaConfBaseException, HydraException) as exc:
         outcome.error = " ".join(str(exc).split())  # one line
-        if hc.mode == RunMode.MULTIRUN:
-            # keep the sweep going; the folder stays unfinished (no DONE) and says why
-            log.error("run failed on bad input: %s", outcome.error)
-            atomic_write_text(out_dir / "FAILED", f"{outcome.error}\n")
-            return {"run": {"status": "failed", "error": str(exc)}}
-        return {}
+    except Exception as exc:
+        if not multirun:
+            raise
+        outcome.error = " ".join(f"{type(exc).__name__}: {exc}".split())
+        log.exception("run failed")
+    if multirun:
+        # keep the sweep going on every launcher; the folder says why (the exit code too)
+        log.error("run failed: %s", outcome.error)
+        if not is_finished(out_dir):
+            mark_failed(out_dir, outcome.error or "failed")
+        return {"run": {"status": "failed", "error": outcome.error}}
+    return {}
 
 
 def main() -> None:
@@ -68,16 +79,26 @@ def main() -> None:
     def _hydra_main(cfg: DictConfig) -> dict[str, Any]:
         return _task(cfg, outcome)
 
+    multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
+    if multirun:
+        exit_on_sigterm()
     try:
         _hydra_main()
-    except SystemExit as exc:
-        if exc.code not in (0, None) and not outcome.started:
-            # Hydra has printed its one-line composition error already
-            sys.exit(2)
+    except (SystemExit, KeyboardInterrupt) as exc:
+        if multirun:  # interrupted: the launcher's workers stop too (their runs stay unfinished)
+            terminate_descendants()
+        if isinstance(exc, SystemExit) and exc.code == 1 and not outcome.started:
+            sys.exit(2)  # Hydra has printed its one-line composition error already
         raise
     except EeslamInputError as exc:  # raised outside the task (e.g. by a launcher)
         print(f"eeslam-run: error: {exc}", file=sys.stderr)
         sys.exit(2)
+    failures = ScoreAfterMultirun.last_failures
+    if failures:
+        print(f"eeslam-run: {len(failures)} run(s) failed:", file=sys.stderr)
+        for line in failures:
+            print(f"  {line}", file=sys.stderr)
+        sys.exit(1)
     if outcome.error is not None:
         print(f"eeslam-run: error: {outcome.error}", file=sys.stderr)
         sys.exit(2)

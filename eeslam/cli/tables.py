@@ -15,10 +15,18 @@ from eeslam.report.make import make_tables
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="eeslam-tables", description=__doc__)
     p.add_argument("results_dir", type=Path,
-                   help="folder holding <env>/<method>/seed=<k>/metrics.json")
+                   help="an experiment folder (<env>/<method>/<variant>/seed=<k>/ run folders)")
     p.add_argument("--out", type=Path, default=Path("paper_tables"), help="output folder")
     p.add_argument("--allow-missing", action="store_true",
-                   help="skip missing or malformed runs and mark them in the tables")
+                   help="skip malformed runs (named in the status column) instead of failing")
+    p.add_argument("--reference", choices=("mc", "truth"), default="mc",
+                   help="Table 3's reference map: the MC run of the same env and seed (the "
+                        "paper's protocol) or the world's ground-truth map")
+    p.add_argument("--convention", choices=("unit", "map_server"), default="unit",
+                   help="map intensities for MSE/PSNR/SSIM: [0, 1] (default; the scale of the "
+                        "paper's MSE column) or map_server's 0-254")
+    p.add_argument("--registered", action="store_true",
+                   help="score after the SE(2) registration search")
     p.add_argument("--exploit", choices=("cumulative", "phase"), default="cumulative",
                    help="read the Ours Exploit row as the whole run or the phase alone")
     p.add_argument("--claims-cost-formula", choices=REPORTED_COST_FORMULAS, default="printed",
@@ -27,7 +35,9 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(message)s")
     try:
         paths = make_tables(args.results_dir, args.out, allow_missing=args.allow_missing,
-                            exploit=args.exploit, claims_cost_formula=args.claims_cost_formula)
+                            exploit=args.exploit, claims_cost_formula=args.claims_cost_formula,
+                            reference=args.reference, convention=args.convention,
+                            registered=args.registered)
     except EeslamInputError as exc:
         print(f"eeslam-tables: error: {exc}", file=sys.stderr)
         return 2

@@ -1,8 +1,9 @@
 """The one entry point the runner calls to make a run's ``metrics.json``.
 
 :func:`compute_run_metrics` is pure: it copies what it reads and returns a JSON-serialisable
-dict (floats, ints, strings, bools, ``None``; PSNR of identical maps is ``inf``, which Python's
-``json`` writes as ``Infinity`` and reads back).
+dict (finite floats, ints, strings, bools, ``None``). Map quality against a reference map
+(Table 3) is not a run metric: it compares two runs, so it is the scoring stage's
+(:mod:`eeslam.report.scoring`).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from eeslam.metrics.cost import (
     duration_s,
     path_length_m,
 )
-from eeslam.metrics.map_quality import map_quality_report, resample_to
+from eeslam.metrics.map_quality import resample_to
 from eeslam.metrics.trajectory import trajectory_error
 from eeslam.metrics.tum import check_traj
 from eeslam.types import OccupancyGrid
@@ -33,7 +34,7 @@ def on_world_grid(grid: OccupancyGrid, world: World) -> OccupancyGrid:
     if grid.spec == world.spec:
         return grid
     return OccupancyGrid(resample_to(grid, world.spec).astype(np.int8), world.spec)
-METRICS_SCHEMA_VERSION = 1
+METRICS_SCHEMA_VERSION = 2
 
 
 def _costs(length_m: float, time_s: float, comp: float | None, area_m2: float) -> dict:
@@ -112,7 +113,6 @@ def compute_run_metrics(
     traj_est: np.ndarray,
     final_map: OccupancyGrid,
     world: World,
-    reference_map: OccupancyGrid | None = None,
     collided: bool = False,
     termination: str = "",
     phases: Sequence[str] | np.ndarray | None = None,
@@ -131,8 +131,6 @@ def compute_run_metrics(
         (another GridSpec is resampled onto it for completeness).
     world
         Ground truth: ``area_m2`` for the cost and the explorable mask for completeness.
-    reference_map
-        Map to score ``final_map`` against (Table 3); without it the map scores are ``None``.
     collided, termination
         Copied into the output.
     phases
@@ -148,10 +146,9 @@ def compute_run_metrics(
     -------
     dict
         ``path_length_m``, ``time_s``, ``avg_speed_m_s``, ``completeness`` (0–1),
-        ``area_m2``, ``cost_j_per_m2`` ({formula: J/m²}), ``mse``, ``psnr_db``, ``ssim``
-        (map_server convention, unregistered) and every convention as ``mse_<conv>[_registered]``
-        …, ``collided``, ``termination``, ``ape_rmse_m``, ``rpe_trans_rmse_m``,
-        ``rpe_rot_rmse_deg``, ``phases`` ({"explore": {...}, "exploit": {...}} or ``None``).
+        ``area_m2``, ``cost_j_per_m2`` ({formula: J/m²}), ``collided``, ``termination``,
+        ``ape_rmse_m``, ``rpe_trans_rmse_m``, ``rpe_rot_rmse_deg``, ``phases``
+        ({"explore": {...}, "exploit": {...}} or ``None``).
     """
     true = check_traj(traj_true, "traj_true")
     est = check_traj(traj_est, "traj_est")
@@ -172,27 +169,12 @@ def compute_run_metrics(
         "collided": bool(collided),
         "termination": str(termination),
     }
-    out.update(_map_scores(final_map, reference_map))
     out.update(_traj_scores(true, est))
     out["phases"] = None if phases is None else _phase_metrics(
         true, phases, mask, world, comp, float(world.area_m2), completeness_trace, phase_maps,
         t_end_s,
     )
     return out
-
-
-def _map_scores(final_map: OccupancyGrid, reference_map: OccupancyGrid | None) -> dict:
-    keys = ("mse", "psnr_db", "ssim")
-    if reference_map is None:
-        return {**{k: None for k in keys}, "map_quality_convention": None, "registration": None}
-    rep = map_quality_report(final_map, reference_map)
-    return {
-        "mse": rep["mse_map_server"],
-        "psnr_db": rep["psnr_db_map_server"],
-        "ssim": rep["ssim_map_server"],
-        "map_quality_convention": "map_server, unregistered",
-        **rep,
-    }
 
 
 def _traj_scores(true: np.ndarray, est: np.ndarray) -> dict:

@@ -1,11 +1,17 @@
-"""Read a results folder: ``RESULTS_DIR/<env>/<method>/seed=<k>/metrics.json``.
+"""Read a results folder as it is on disk: every run folder, any environment, any method.
 
-``<env>`` is ``env1`` / ``Env-1`` / ``env_1`` (any case, ``-``/``_`` ignored) for the paper's three
-environments; other environment folders are ignored with a warning. ``<method>`` is one of the
-table row names ``MC``, ``FD``, ``DDS``, ``Ours``. A missing or malformed ``metrics.json``, or a
-method with no runs, raises :class:`EeslamInputError` naming the folder; with
-``allow_missing=True`` it is skipped and recorded in :attr:`ResultsSet.skipped` so the tables
-can mark it.
+A run folder is any ``.../seed=<k>/`` below the results folder (the harness writes
+``<env>/<method>/<variant>/seed=<k>/``). Only *finished* runs (``metrics.json`` + ``DONE``)
+count; a folder with ``FAILED``, or one that never finished, is recorded in
+:attr:`ResultsSet.skipped` with its reason so the tables' status column names it. A finished run
+whose ``metrics.json`` is malformed or holds a non-finite number raises
+:class:`EeslamInputError` naming the file (with ``allow_missing=True`` it is skipped and named).
+
+Rows are the (environment, method, variant) found: the paper's environments are shown as
+``Env-1``…``Env-3``, any other world under its own name; a method with more than one variant in
+the folder gets one row per variant, labelled ``<method> [<overrides> <key>]``. Map-quality
+columns (Table 3) come from the scoring stage (``scores.json``, :mod:`eeslam.report.scoring`)
+under the chosen reference and convention.
 """
 
 from __future__ import annotations
@@ -14,60 +20,79 @@ import json
 import logging
 import math
 import re
-from dataclasses import dataclass
+from collections.abc import Iterable
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from eeslam.errors import EeslamInputError
+from eeslam.recording import DONE, METRICS, failure_reason, non_finite_fields
 from eeslam.report.published import SCENARIOS
+from eeslam.report.scoring import headline, read_scores
 
 log = logging.getLogger(__name__)
 
-METHODS = ("MC", "FD", "DDS", "Ours")
+PAPER_METHODS = ("MC", "FD", "DDS", "Ours")
+#: Methods whose runs carry the two phases of Table 4's "Ours Explor" / "Ours Exploit" rows.
+PHASED_METHODS = ("Ours",)
 REQUIRED = ("path_length_m", "time_s", "completeness", "cost_j_per_m2")
-OPTIONAL_NUMBERS = ("mse", "psnr_db", "ssim")
 PHASE_KEYS = ("path_length_m", "time_s", "completeness", "cost_j_per_m2")
+PHASE_ROWS = {"Explor": "explore", "Exploit": "exploit"}
+STEP_LIMIT_ENDINGS = ("step_limit", "max_steps")
+#: Default Table 3 convention (docs/ASSUMPTIONS.md, "Metrics"): the [0, 1] intensities, the only
+#: one whose MSE scale matches the paper's column (0.30–0.81).
+DEFAULT_CONVENTION = "unit"
 _SEED = re.compile(r"^seed=(\d+)$")
 
 
 @dataclass(frozen=True)
 class RunRecord:
+    """One finished run: its row (``scenario``, ``method`` label) and metrics with the chosen
+    map scores merged in as ``mse``/``psnr_db``/``ssim``."""
+
     scenario: str
     method: str
     seed: int
     path: Path
     metrics: dict
+    base_method: str = ""
 
 
 @dataclass(frozen=True)
 class ResultsSet:
-    """Loaded runs and the folders skipped (``(folder, reason)``), in a stable order."""
+    """Loaded runs and the folders that do not count (``(scenario, method, folder, reason)``)."""
 
     root: Path
     runs: tuple[RunRecord, ...]
-    skipped: tuple[tuple[str, str, str, str], ...]  # (scenario, method, folder, reason)
+    skipped: tuple[tuple[str, str, str, str], ...]
     scenarios: tuple[str, ...]
+    methods: tuple[str, ...] = ()
+    reference: str = "mc"
+    convention: str = DEFAULT_CONVENTION
+    registered: bool = False
+    base_methods: dict[str, str] = field(default_factory=dict)
 
 
-def scenario_of(folder_name: str) -> str | None:
-    """``"env1"``, ``"Env-1"``, ``"env_1"`` → ``"Env-1"``; anything else → None."""
-    key = folder_name.lower().replace("-", "").replace("_", "")
+def scenario_of(env_name: str) -> str:
+    """``"env1"``, ``"Env-1"``, ``"env_1"`` → ``"Env-1"``; any other world keeps its name."""
+    key = env_name.lower().replace("-", "").replace("_", "")
     for s in SCENARIOS:
         if key == s.lower().replace("-", ""):
             return s
-    return None
+    return env_name
 
 
 def _is_number(v: object) -> bool:
     return isinstance(v, int | float) and not isinstance(v, bool)
 
 
-def _check_number(path: Path, field: str, v: object, allow_none: bool = False) -> None:
+def _check_number(path: Path, name: str, v: object, allow_none: bool = False) -> None:
     if v is None and allow_none:
         return
-    if not _is_number(v) or math.isnan(float(v)):  # type: ignore[arg-type]
-        raise EeslamInputError(path, field, f"expected a number, got {v!r}")
+    if not _is_number(v) or not math.isfinite(float(v)):  # type: ignore[arg-type]
+        raise EeslamInputError(path, name, f"expected a finite number, got {v!r}")
 
 
 def validate_metrics(path: Path, m: object, method: str) -> dict:
@@ -84,88 +109,154 @@ def validate_metrics(path: Path, m: object, method: str) -> dict:
                                f"{m['completeness']!r}")
     if not isinstance(m["cost_j_per_m2"], dict):
         raise EeslamInputError(path, "cost_j_per_m2", "must be an object {formula: J/m²}")
-    for k in OPTIONAL_NUMBERS:
-        _check_number(path, k, m.get(k), allow_none=True)
-    if method == "Ours":
-        ph = m.get("phases")
-        if not isinstance(ph, dict) or "explore" not in ph or "exploit" not in ph:
-            raise EeslamInputError(path, "phases", "Ours runs need phases.explore and "
-                                   "phases.exploit (null when a phase did not happen)")
-        for name in ("explore", "exploit"):
-            block = ph[name]
-            if block is None:
-                continue
-            if not isinstance(block, dict):
-                raise EeslamInputError(path, f"phases.{name}", "must be an object or null")
-            for k in PHASE_KEYS:
-                if k not in block:
-                    raise EeslamInputError(path, f"phases.{name}.{k}", "missing")
+    bad = non_finite_fields(m)
+    if bad:
+        raise EeslamInputError(path, bad[0], "not a finite number")
+    if method in PHASED_METHODS:
+        _validate_phases(path, m.get("phases"))
     return m
 
 
-def _read_run(path: Path, method: str) -> dict:
+def _validate_phases(path: Path, ph: object) -> None:
+    if not isinstance(ph, dict) or "explore" not in ph or "exploit" not in ph:
+        raise EeslamInputError(path, "phases", "a phased method's runs need phases.explore and "
+                               "phases.exploit (null when a phase did not happen)")
+    for name in ("explore", "exploit"):
+        block = ph[name]
+        if block is None:
+            continue
+        if not isinstance(block, dict):
+            raise EeslamInputError(path, f"phases.{name}", "must be an object or null")
+        for k in PHASE_KEYS:
+            if k not in block:
+                raise EeslamInputError(path, f"phases.{name}.{k}", "missing")
+
+
+def _read_json(path: Path) -> object:
     try:
         text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise EeslamInputError(path, "file", "not UTF-8 text") from None
     except OSError as exc:
         raise EeslamInputError(path, "file", f"cannot read: {exc.strerror}") from None
     try:
-        m = json.loads(text)
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise EeslamInputError(path, f"line {exc.lineno}", f"invalid JSON: {exc.msg}") from None
-    return validate_metrics(path, m, method)
 
 
-def _method_runs(folder: Path, scenario: str, method: str, allow_missing: bool,
-                 runs: list[RunRecord], skipped: list) -> None:
-    seeds = sorted((int(mt.group(1)), p) for p in folder.iterdir() if p.is_dir()
-                   and (mt := _SEED.match(p.name))) if folder.is_dir() else []
-    if not seeds:
-        reason = "no seed=<k>/metrics.json runs"
-        if not allow_missing:
-            raise EeslamInputError(folder, "folder", reason)
-        skipped.append((scenario, method, str(folder), reason))
-        return
-    for seed, seed_dir in seeds:
-        f = seed_dir / "metrics.json"
-        try:
-            if not f.is_file():
-                raise EeslamInputError(seed_dir, "metrics.json", "missing")
-            runs.append(RunRecord(scenario, method, seed, f, _read_run(f, method)))
-        except EeslamInputError as exc:
-            if not allow_missing:
-                raise
-            why = f"{exc.field}: {exc.message}" if exc.path in (str(seed_dir), str(f)) else str(exc)
-            skipped.append((scenario, method, str(seed_dir), why))
+@dataclass(frozen=True)
+class _Found:
+    path: Path
+    rel: str
+    env: str
+    method: str
+    variant: str
+    variant_label: str
+    seed: int
+    metrics: dict | None
+    problem: str | None
 
 
-def load_results(root: str | Path, allow_missing: bool = False) -> ResultsSet:
+def _identity(rel: str, m: dict | None) -> tuple[str, str, str, str]:
+    """``(env, method, variant, variant label)`` of a run folder: from ``metrics.json`` where it
+    says, else from the folder (``env/method/variant/seed=k``, or the older ``env/method/seed=k``
+    without a variant level)."""
+    run = (m or {}).get("run") if isinstance(m, dict) else None
+    run = run if isinstance(run, dict) else {}
+    parts = rel.split("/")
+    has_variant = "variant" in run if run else len(parts) >= 4
+    env_i, method_i = (-4, -3) if has_variant else (-3, -2)
+    env = str(run.get("env") or (parts[env_i] if len(parts) >= -env_i else "?"))
+    method = str(run.get("method") or (parts[method_i] if len(parts) >= -method_i else "?"))
+    variant = str(run.get("variant") or (parts[-2] if has_variant and len(parts) >= 2 else ""))
+    return env, method, variant, str(run.get("variant_label") or "")
+
+
+def _find(root: Path, allow_missing: bool) -> list[_Found]:
+    found = []
+    for d in sorted(p for p in root.rglob("seed=*") if p.is_dir() and _SEED.match(p.name)):
+        seed = int(_SEED.match(d.name).group(1))  # type: ignore[union-attr]
+        rel = d.relative_to(root).as_posix()
+        mpath = d / METRICS
+        problem: str | None = None
+        metrics: dict | None = None
+        if not (d / DONE).is_file():
+            reason = failure_reason(d)
+            problem = f"failed: {reason}" if reason else "unfinished (no DONE)"
+        else:
+            try:
+                if not mpath.is_file():
+                    raise EeslamInputError(d, METRICS, "missing")
+                raw = _read_json(mpath)
+                method = _identity(rel, raw if isinstance(raw, dict) else None)[1]
+                metrics = validate_metrics(mpath, raw, method)
+            except EeslamInputError as exc:
+                if not allow_missing:
+                    raise
+                problem = f"invalid: {exc}"
+        if metrics is None and problem is None:
+            continue
+        env, method, variant, label = _identity(rel, metrics)
+        found.append(_Found(d, rel, env, method, variant, label, seed, metrics, problem))
+    return found
+
+
+def _labels(found: Iterable[_Found]) -> dict[tuple[str, str], str]:
+    """Row label per (method, variant): the method alone when it has one variant."""
+    variants: dict[str, set[tuple[str, str]]] = {}
+    for f in found:
+        variants.setdefault(f.method, set()).add((f.variant, f.variant_label))
+    out = {}
+    for method, vs in variants.items():
+        for variant, label in vs:
+            if len(vs) == 1:
+                out[(method, variant)] = method
+            else:
+                key = variant.rsplit(",", 1)[-1][:8] if variant else "legacy"
+                out[(method, variant)] = f"{method} [{label + ' ' if label else ''}{key}]"
+    return out
+
+
+def _order(names: Iterable[str], first: tuple[str, ...]) -> tuple[str, ...]:
+    names = set(names)
+    return tuple([n for n in first if n in names] + sorted(names - set(first)))
+
+
+def load_results(root: str | Path, allow_missing: bool = False, reference: str = "mc",
+                 convention: str = DEFAULT_CONVENTION, registered: bool = False) -> ResultsSet:
     """Every run under ``root`` (see the module docstring)."""
     root = Path(root)
     if not root.is_dir():
         raise EeslamInputError(root, "folder", "results folder not found")
-    env_dirs: dict[str, Path] = {}
-    for p in sorted(root.iterdir()):
-        if not p.is_dir():
+    found = _find(root, allow_missing)
+    if not any(f.metrics is not None for f in found) and not allow_missing:
+        raise EeslamInputError(root, "folder", "no finished run (metrics.json + DONE) below it")
+    scores = read_scores(root).get(reference, {})
+    labels = _labels(found)
+    runs, skipped = [], []
+    for f in found:
+        scenario, label = scenario_of(f.env), labels[(f.method, f.variant)]
+        if f.metrics is None:
+            skipped.append((scenario, label, str(f.path), str(f.problem)))
             continue
-        s = scenario_of(p.name)
-        if s is None:
-            log.warning("ignoring %s: not one of the paper's environments %s", p, SCENARIOS)
-        elif s in env_dirs:
-            raise EeslamInputError(p, "folder", f"second folder for {s} (first: {env_dirs[s]})")
-        else:
-            env_dirs[s] = p
-    if not env_dirs:
-        raise EeslamInputError(root, "folder", f"no environment folder for any of {SCENARIOS}")
-    runs: list[RunRecord] = []
-    skipped: list[tuple[str, str, str, str]] = []
-    for s, env_dir in sorted(env_dirs.items()):
-        for method in METHODS:
-            _method_runs(env_dir / method, s, method, allow_missing, runs, skipped)
-    return ResultsSet(root, tuple(runs), tuple(skipped), tuple(sorted(env_dirs)))
+        m = dict(f.metrics)
+        entry = scores.get(f.rel)
+        m.update(headline(entry, convention, registered))
+        m["map_reference_run"] = (entry or {}).get("reference_run")
+        runs.append(RunRecord(scenario, label, f.seed, f.path, m, f.method))
+    scen = _order((r.scenario for r in runs), SCENARIOS) + tuple(
+        sorted({s for s, _, _, _ in skipped} - {r.scenario for r in runs}))
+    base = {r.method: r.base_method for r in runs}
+    meths = sorted(set(base), key=lambda lab: (
+        PAPER_METHODS.index(base[lab]) if base[lab] in PAPER_METHODS else len(PAPER_METHODS),
+        lab))
+    return ResultsSet(root, tuple(runs), tuple(skipped), scen, tuple(meths), reference,
+                      convention, registered, base)
 
 
 def _phase_value(m: dict, phase: str, quantity: str, cost_formula: str, exploit: str) -> object:
-    block = m["phases"][phase]
+    block = (m.get("phases") or {}).get(phase)
     if block is None:
         return None
     cum = phase == "exploit" and exploit == "cumulative"
@@ -180,18 +271,25 @@ def _phase_value(m: dict, phase: str, quantity: str, cost_formula: str, exploit:
     return block.get(key)
 
 
+def split_row(row: str) -> tuple[str, str]:
+    """``"Ours/Explor"`` → ``("Ours", "explore")``; ``"FD"`` → ``("FD", "")``."""
+    label, sep, phase = row.rpartition("/")
+    if sep and phase in PHASE_ROWS:
+        return label, PHASE_ROWS[phase]
+    return row, ""
+
+
 def row_values(rs: ResultsSet, scenario: str, row: str, quantity: str,
                cost_formula: str = "printed", exploit: str = "cumulative") -> np.ndarray | None:
     """Per-seed values of one table cell; ``None`` when the row has no run.
 
-    ``row`` is ``MC``/``FD``/``DDS``/``Ours`` or ``Ours/Explor``/``Ours/Exploit``;
-    ``quantity`` is ``path_length_m``, ``time_s``, ``completeness_pct``, ``cost`` (under
-    ``cost_formula``), ``mse``, ``psnr_db`` or ``ssim``. ``exploit="cumulative"`` reads the
-    Exploit row as the whole run (start to end of exploitation), ``"phase"`` as the phase alone.
-    Seeds whose value is null are left out.
+    ``row`` is a method label (``MC``, ``FD [..]``, any custom method) or ``<label>/Explor``,
+    ``<label>/Exploit`` for a phased method; ``quantity`` is ``path_length_m``, ``time_s``,
+    ``completeness_pct``, ``cost`` (under ``cost_formula``), ``mse``, ``psnr_db`` or ``ssim``.
+    ``exploit="cumulative"`` reads the Exploit row as the whole run (start to end of
+    exploitation), ``"phase"`` as the phase alone. Seeds whose value is null are left out.
     """
-    method, _, phase_label = row.partition("/")
-    phase = {"Explor": "explore", "Exploit": "exploit", "": ""}[phase_label]
+    method, phase = split_row(row)
     vals = []
     found = False
     for r in rs.runs:
@@ -213,3 +311,17 @@ def row_values(rs: ResultsSet, scenario: str, row: str, quantity: str,
     if not found:
         return None
     return np.asarray(vals, dtype=np.float64)
+
+
+def row_runs(rs: ResultsSet, scenario: str, method: str) -> list[RunRecord]:
+    """The finished runs of one (scenario, method label)."""
+    return [r for r in rs.runs if r.scenario == scenario and r.method == method]
+
+
+def run_summary(runs: list[RunRecord]) -> dict[str, Any]:
+    """Counts the status column reports: collisions and step-limit endings among ``runs``."""
+    return {
+        "n": len(runs),
+        "collided": sum(bool(r.metrics.get("collided")) for r in runs),
+        "step_limit": sum(str(r.metrics.get("termination")) in STEP_LIMIT_ENDINGS for r in runs),
+    }

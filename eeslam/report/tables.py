@@ -1,8 +1,10 @@
 """Tables 3 and 4 from measured runs, in the paper's layout, beside the published values.
 
-Each cell is the mean ± half-width of the 95 % t interval over seeds, the published value and
-the difference (measured − published). Rows with no runs are marked ``missing`` (only possible
-with ``--allow-missing``), never left blank.
+Rows are what the results folder holds (:mod:`eeslam.report.results`): the paper's methods
+first, then any other method, in every environment found. Each cell is the mean ± half-width of
+the 95 % t interval over seeds, the published value (for the paper's environments and methods)
+and the difference (measured − published). A row whose runs all failed reads ``missing``; the
+status column names collisions, step-limit endings and failed or unfinished runs.
 """
 
 from __future__ import annotations
@@ -25,14 +27,12 @@ from eeslam.report.published import (
     table3_by_key,
     table4_by_key,
 )
-from eeslam.report.results import ResultsSet, row_values
+from eeslam.report.results import PHASE_ROWS, ResultsSet, row_runs, row_values, run_summary
 from eeslam.report.stats import mean_ci95
 
 TABLE3_COLS = (("mse", "MSE", 3), ("psnr_db", "PSNR (dB)", 1), ("ssim", "SSIM", 3))
 TABLE4_COLS = (("path_length_m", "Path Length (m)", 1), ("time_s", "Time (s)", 0),
                ("completeness_pct", "Grid Completeness (%)", 1))
-TABLE3_ROWS = ("MC", "FD", "DDS", "Ours")
-TABLE4_ROWS = ("MC", "FD", "DDS", "Ours/Explor", "Ours/Exploit")
 
 
 @dataclass(frozen=True)
@@ -91,35 +91,70 @@ def _cell(values: np.ndarray | None, published: Printed | None, decimals: int) -
 
 
 def _status(rs: ResultsSet, scenario: str, row: str, n: int) -> str:
-    method = row.split("/")[0]
-    marks = [f"skipped {folder}: {why}" for s, m, folder, why in rs.skipped
-             if s == scenario and m == method]
+    """``ok``, or what went wrong: ``2/3 collided``, ``1/3 step limit``, ``1 failed: …``."""
+    method = row.rsplit("/", 1)[0] if row.rsplit("/", 1)[-1] in PHASE_ROWS else row
+    summary = run_summary(row_runs(rs, scenario, method))
+    marks = []
+    if summary["collided"]:
+        marks.append(f"{summary['collided']}/{summary['n']} collided")
+    if summary["step_limit"]:
+        marks.append(f"{summary['step_limit']}/{summary['n']} step limit")
+    marks += [f"not counted {folder}: {why}" for s, m, folder, why in rs.skipped
+              if s == scenario and m == method]
+    if n == 0 and summary["n"]:
+        marks.insert(0, f"{summary['n']} run(s), none with this column (not scored?)")
     if n == 0:
         return "missing" + (f" ({'; '.join(marks)})" if marks else "")
-    return "ok" if not marks else "partial (" + "; ".join(marks) + ")"
+    return "ok" if not marks else "; ".join(marks)
+
+
+def table3_rows(rs: ResultsSet) -> list[str]:
+    """Table 3's rows: one per method label."""
+    return list(rs.methods) + sorted({m for _, m, _, _ in rs.skipped} - set(rs.methods))
+
+
+def table4_rows(rs: ResultsSet) -> list[str]:
+    """Table 4's rows: a phased method (the paper's Ours) gives an Explor and an Exploit row."""
+    out = []
+    for label in table3_rows(rs):
+        if rs.base_methods.get(label, label) == "Ours":
+            out += [f"{label}/Explor", f"{label}/Exploit"]
+        else:
+            out.append(label)
+    return out
 
 
 def build_table3(rs: ResultsSet, published_dir: Path = PUBLISHED_DIR) -> list[TableRow]:
     pub = table3_by_key(load_table3(published_dir))
     out = []
     for s in rs.scenarios:
-        for row in TABLE3_ROWS:
+        for row in table3_rows(rs):
             p = pub.get((s, row))
             cells = {q: _cell(row_values(rs, s, row, q), None if p is None else getattr(p, q), d)
                      for q, _, d in TABLE3_COLS}
             n = max(c.n for c in cells.values())
+            if not _has_anything(rs, s, row):
+                continue
             out.append(TableRow(s, row, n, cells, _status(rs, s, row, n)))
     return out
+
+
+def _has_anything(rs: ResultsSet, scenario: str, row: str) -> bool:
+    method = row.rsplit("/", 1)[0] if row.rsplit("/", 1)[-1] in PHASE_ROWS else row
+    return bool(row_runs(rs, scenario, method)) or any(
+        s == scenario and m == method for s, m, _, _ in rs.skipped)
 
 
 def build_table4(rs: ResultsSet, cost_formulas: tuple[str, ...] = ("printed", "unhalved"),
                  exploit: str = "cumulative",
                  published_dir: Path = PUBLISHED_DIR) -> list[TableRow]:
-    """Rows MC, FD, DDS, Ours Explor, Ours Exploit; one cost column per formula."""
+    """One row per method (Explor and Exploit rows for Ours); one cost column per formula."""
     pub = table4_by_key(load_table4(published_dir))
     out = []
     for s in rs.scenarios:
-        for row in TABLE4_ROWS:
+        for row in table4_rows(rs):
+            if not _has_anything(rs, s, row):
+                continue
             p = pub.get((s, row))
             cells = {q: _cell(row_values(rs, s, row, q, exploit=exploit),
                               None if p is None else getattr(p, q), d)

@@ -7,19 +7,24 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hydra import compose, initialize_config_dir
 
-from eeslam import figures, make_tables, sweep
+from eeslam import figures, make_tables
+from eeslam.runner import run_one
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
 SEARCH = f"hydra.searchpath=[file://{HERE / 'conf'}]"
 
 
 @pytest.fixture(scope="module")
 def tiny_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("res")
-    summary = sweep.run_sweep("tiny", workers=1, progress=False,
-                              overrides=[SEARCH, f"results_root={root}"])
-    assert summary.ok
+    for agent in ("circle_mc", "circle_fd", "circle_ours"):
+        with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+            cfg = compose("config", overrides=[SEARCH, "+experiment=tiny",
+                                               f"results_root={root}", f"agent={agent}"])
+        run_one(cfg)
     return root / "tiny"
 
 
@@ -62,5 +67,5 @@ def test_make_figures_and_report(tiny_results: Path, tmp_path: Path) -> None:
     assert "| tables | **missing** |" in report
     assert "_table3.md was not written" in report
     assert "![fig8_maps](fig8_maps.png)" in report
-    assert "3 of 3 runs" in report
+    assert "3 run folders" in report and "3 done" in report
     assert json.loads((out / "figures.json").read_text())["figures"]["fig8_maps"]

@@ -1,4 +1,6 @@
-"""run_one / eeslam-run write a complete run folder; finished runs are skipped; bad input -> 2."""
+"""run_one / eeslam-run write a complete run folder named by its settings; a finished run is
+skipped only for the same settings; scoring is a later stage, independent of run order; bad
+input -> 2."""
 
 from __future__ import annotations
 
@@ -13,15 +15,16 @@ from hydra import compose, initialize_config_dir
 
 from eeslam.errors import EeslamInputError
 from eeslam.metrics.tum import read_tum
-from eeslam.recording import is_finished, read_map
-from eeslam.runner import reference_map_path, run_one
+from eeslam.recording import is_finished
+from eeslam.report.scoring import score_results
+from eeslam.runner import run_dir_of, run_one
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 SEARCH = f"hydra.searchpath=[file://{HERE / 'conf'}]"
 RUN_FILES = {"config.yaml", "meta.json", "traj_true.tum", "traj_est.tum", "traj_est_online.tum",
-             "steps.csv", "map.pgm", "map.yaml", "metrics.json", "run.log",
-             "map_trajectory.png", "DONE"}
+             "steps.csv", "map.pgm", "map.yaml", "world.pgm", "world.yaml", "metrics.json",
+             "run.log", "map_trajectory.png", "DONE"}
 
 
 def _cfg(tmp_path: Path, *overrides: str):
@@ -39,7 +42,9 @@ def _env() -> dict[str, str]:
 def test_run_folder_contents_and_skip(tmp_path: Path) -> None:
     cfg = _cfg(tmp_path, "agent=circle_ours", "figure=true")
     metrics = run_one(cfg)
-    run_dir = tmp_path / "tiny" / "tiny" / "Ours" / "seed=0"
+    run_dir = run_dir_of(cfg)
+    assert run_dir.parent.parent == tmp_path / "tiny" / "tiny" / "Ours"
+    assert run_dir.parent.name == metrics["run"]["variant_key"] == metrics["run"]["variant"]
     assert RUN_FILES <= {p.name for p in run_dir.iterdir()}
     assert is_finished(run_dir)
     assert metrics["run"]["n_steps"] == 50 and metrics["run"]["termination"] == "route_done"
@@ -50,8 +55,7 @@ def test_run_folder_contents_and_skip(tmp_path: Path) -> None:
     meta = json.loads((run_dir / "meta.json").read_text())
     assert meta["packages"]["numpy"] != "not installed" and "git_sha" in meta
     assert "agent:" in (run_dir / "config.yaml").read_text()
-    # no reference (MC) run yet: no map scores, and it says so
-    assert metrics["mse"] is None and metrics["run"]["reference_map"] is None
+    assert "mse" not in metrics  # map quality is the scoring stage's, not the run's
     done_before = (run_dir / "DONE").read_text()
     again = run_one(cfg)
     assert again["run"]["skipped"] is True
@@ -60,23 +64,58 @@ def test_run_folder_contents_and_skip(tmp_path: Path) -> None:
     assert forced["run"]["skipped"] is False
 
 
-def test_method_scored_against_reference_run(tmp_path: Path) -> None:
-    mc = run_one(_cfg(tmp_path, "agent=circle_mc"))
-    assert mc["mse"] == 0.0 and mc["ssim"] == pytest.approx(1.0)  # its own reference
-    cfg = _cfg(tmp_path, "agent=circle_fd")
-    ref = reference_map_path(cfg)
-    assert ref == tmp_path / "tiny" / "tiny" / "MC" / "seed=0" / "map.yaml"
-    fd = run_one(cfg)
-    assert fd["run"]["reference_map"] == str(ref)
-    assert fd["mse"] > 0.0 and 0.0 < fd["ssim"] < 1.0  # FD drove 40 of MC's 60 steps
-    assert read_map(ref).spec == read_map(Path(str(ref)).parents[2] / "FD" / "seed=0" /
-                                          "map.yaml").spec
+def test_other_settings_make_another_run_folder(tmp_path: Path) -> None:
+    a, b = _cfg(tmp_path, "agent=circle_fd"), _cfg(tmp_path, "agent=circle_fd", "agent.v=0.5")
+    assert run_dir_of(a) != run_dir_of(b)
+    assert run_dir_of(a).parent.parent == run_dir_of(b).parent.parent  # same env/method level
+    assert run_dir_of(a).name == "seed=0"
+    # presentation does not change a run's identity
+    assert run_dir_of(_cfg(tmp_path, "agent=circle_fd", "progress=true")) == run_dir_of(a)
+    assert run_dir_of(_cfg(tmp_path, "agent=circle_fd", "seed=1")).parent == run_dir_of(a).parent
+
+
+def test_a_finished_folder_of_other_settings_is_refused(tmp_path: Path) -> None:
+    out = tmp_path / "here"
+    run_one(_cfg(tmp_path, "agent=circle_fd"), out_dir=out)
+    with pytest.raises(EeslamInputError) as exc:
+        run_one(_cfg(tmp_path, "agent=circle_fd", "agent.v=0.5", "max_steps=150"), out_dir=out)
+    assert "agent.v" in str(exc.value) and "max_steps" in str(exc.value)
+    assert is_finished(out)  # nothing was overwritten
+    forced = run_one(_cfg(tmp_path, "agent=circle_fd", "agent.v=0.5"), out_dir=out, force=True)
+    assert forced["run"]["skipped"] is False
+
+
+def _scores_after(order: list[str], root: Path) -> dict:
+    for agent in order:
+        run_one(_cfg(root, f"agent={agent}"))
+    doc = json.loads(score_results(root / "tiny").read_text())
+    return {ref: {k.split("/")[1]: v["scores"] for k, v in doc[ref].items()}
+            for ref in ("mc", "truth")}
+
+
+def test_scoring_does_not_depend_on_run_order(tmp_path: Path) -> None:
+    first = _scores_after(["circle_fd", "circle_mc"], tmp_path / "a")  # FD before its reference
+    second = _scores_after(["circle_mc", "circle_fd"], tmp_path / "b")
+    assert first == second
+    assert first["mc"]["MC"]["mse_unit"] == 0.0 and first["mc"]["MC"]["identical"]
+    assert first["mc"]["FD"]["mse_unit"] > 0.0 and 0.0 < first["mc"]["FD"]["ssim_unit"] < 1.0
+    assert first["truth"]["FD"]["mse_unit"] > first["truth"]["MC"]["mse_unit"]  # MC saw more
+
+
+def test_a_failing_run_leaves_one_line_failed(tmp_path: Path) -> None:
+    cfg = _cfg(tmp_path, "agent=broken")
+    with pytest.raises(EeslamInputError):
+        run_one(cfg)
+    failed = run_dir_of(cfg) / "FAILED"
+    assert len(failed.read_text().strip().splitlines()) == 1 and "actor.weight" in \
+        failed.read_text()
 
 
 def test_bad_input_propagates_from_run_one(tmp_path: Path) -> None:
+    cfg = _cfg(tmp_path, "agent=broken")
     with pytest.raises(EeslamInputError, match="actor.weight"):
-        run_one(_cfg(tmp_path, "agent=broken"))
-    assert not is_finished(tmp_path / "tiny" / "tiny" / "DDS" / "seed=0")
+        run_one(cfg)
+    assert not is_finished(run_dir_of(cfg))
 
 
 @pytest.mark.parametrize("args,needle", [

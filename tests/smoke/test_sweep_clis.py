@@ -1,14 +1,14 @@
-"""The sweep engineer's entry points import and answer --help; eeslam-bench reports areas."""
+"""The pipeline's entry points import and answer --help; eeslam-bench reports areas."""
 
 from __future__ import annotations
 
 import pytest
 
-from eeslam import make_tables, sweep
-from eeslam.cli import bench, check
+from eeslam import make_tables
+from eeslam.cli import bench, check, score
 
 
-@pytest.mark.parametrize("main", [check.main, bench.main, sweep.main, make_tables.main])
+@pytest.mark.parametrize("main", [check.main, bench.main, score.main, make_tables.main])
 def test_help_exits_zero(main, capsys) -> None:
     with pytest.raises(SystemExit) as exc:
         main(["--help"])
@@ -28,10 +28,10 @@ def test_bench_reports_a_missing_area(monkeypatch: pytest.MonkeyPatch) -> None:
     assert row["status"] == "missing" and "not built yet" in row["error"]
 
 
-def test_sweep_bad_experiment_exits_2(capsys) -> None:
-    assert sweep.main(["no_such_experiment", "--no-progress"]) == 2
+def test_score_missing_folder_exits_2(tmp_path, capsys) -> None:
+    assert score.main([str(tmp_path / "nope"), "--no-progress"]) == 2
     err = capsys.readouterr().err
-    assert "no_such_experiment" in err and "Traceback" not in err
+    assert "no such folder" in err and "Traceback" not in err
 
 
 def test_pipeline_stage_reports_a_missing_module(tmp_path) -> None:

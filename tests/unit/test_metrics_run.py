@@ -15,6 +15,7 @@ from eeslam.metrics.cost import (
     duration_s,
     path_length_m,
 )
+from eeslam.metrics.map_quality import map_quality_report
 from eeslam.metrics.run_metrics import compute_run_metrics
 from eeslam.metrics.trajectory import trajectory_error
 from eeslam.types import FREE, OCCUPIED, UNKNOWN, GridSpec, OccupancyGrid, Pose2D
@@ -85,7 +86,7 @@ def test_compute_run_metrics_values_and_purity() -> None:
     phases = np.array(["explore"] * 25 + ["exploit"] * 16)
     args = (true, est, final, world)
     snapshot = copy.deepcopy((true, est, final.data, ref.data, phases))
-    m = compute_run_metrics(*args, reference_map=ref, collided=False, termination="map_done",
+    m = compute_run_metrics(*args, collided=False, termination="map_done",
                             phases=phases, completeness_trace=np.linspace(0, 0.8, 41))
     json.loads(json.dumps(m))  # serialisable
     for a, b in zip(snapshot, (true, est, final.data, ref.data, phases)):
@@ -95,9 +96,12 @@ def test_compute_run_metrics_values_and_purity() -> None:
     assert m["cost_j_per_m2"]["printed"] == pytest.approx((2.0 + 8.0) / (0.75 * 8.0))
     assert m["cost_j_per_m2"]["unhalved"] == pytest.approx((4.0 + 16.0) / (0.75 * 8.0))
     assert m["ape_rmse_m"] == pytest.approx(0.05)
+    # map quality against another map is the scoring stage's (eeslam.report.scoring):
     # 162 free cells (254 -> 205) and 38 wall cells (0 -> 205) became unknown, of 800
-    assert m["mse"] == pytest.approx((162 * 49**2 + 38 * 205**2) / 800)
-    assert m["mse_unit"] == pytest.approx(200 * 0.25 / 800)
+    rep = map_quality_report(final, ref)
+    assert rep["mse_map_server"] == pytest.approx((162 * 49**2 + 38 * 205**2) / 800)
+    assert rep["mse_unit"] == pytest.approx(200 * 0.25 / 800)
+    assert "mse" not in m
     assert m["termination"] == "map_done" and m["collided"] is False
     ex, ei = m["phases"]["explore"], m["phases"]["exploit"]
     assert ex["path_length_m"] == pytest.approx(2.4) and ex["time_s"] == pytest.approx(4.8)
@@ -109,11 +113,11 @@ def test_compute_run_metrics_values_and_purity() -> None:
         m["cost_j_per_m2"]["printed"])
 
 
-def test_without_reference_and_phases_scores_are_null() -> None:
+def test_without_phases_the_phase_block_is_null() -> None:
     world = _world()
     final, _ = _maps(world)
     m = compute_run_metrics(_square(), _square(), final, world, t_end_s=9.0)
-    assert m["mse"] is None and m["psnr_db"] is None and m["ssim"] is None
+    assert "mse" not in m and "psnr_db" not in m and "ssim" not in m
     assert m["phases"] is None and m["time_s"] == pytest.approx(9.0)
     assert m["ape_rmse_m"] == pytest.approx(0.0)
 

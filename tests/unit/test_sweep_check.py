@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from fake_runs import write_run, write_scores
 
 from eeslam.cli import check
 
@@ -24,16 +25,19 @@ THRESHOLDS = {
 }
 
 
-def _run(root: Path, env: str, method: str, seed: int = 0, done: bool = True, **metrics) -> None:
-    d = root / env / method / f"seed={seed}"
-    d.mkdir(parents=True)
-    body = {"completeness": 0.97, "ssim": 0.8, "collided": False,
-            "cost_j_per_m2": {"printed": 12.0},
-            "run": {"experiment": "ci", "env": env, "method": method, "seed": seed}}
+def _run(root: Path, env: str, method: str, seed: int = 0, done: bool = True,
+         ssim: float | None = 0.8, experiment: str = "ci", **metrics) -> None:
+    body = {"path_length_m": 1.0, "time_s": 2.0, "completeness": 0.97, "collided": False,
+            "cost_j_per_m2": {"printed": 12.0}}
     body.update(metrics)
-    (d / "metrics.json").write_text(json.dumps(body))
-    if done:
-        (d / "DONE").write_text("1\n")
+    d = write_run(root, env, method, seed, body, done=done, experiment=experiment)
+    scores = json.loads((root / "scores.json").read_text()) if (root / "scores.json").is_file() \
+        else {}
+    wanted = {k: {"mse": v["scores"]["mse_unit"], "psnr_db": v["scores"]["psnr_db_unit"],
+                  "ssim": v["scores"]["ssim_unit"]} for k, v in scores.get("mc", {}).items()}
+    if done and ssim is not None:
+        wanted[d.relative_to(root).as_posix()] = {"mse": 0.1, "psnr_db": 10.0, "ssim": ssim}
+    write_scores(root, wanted)
 
 
 @pytest.fixture()
@@ -73,14 +77,17 @@ def test_planted_regression_names_every_violation(tmp_path: Path, thresholds: Pa
 def test_missing_or_unfinished_run_is_a_violation(tmp_path: Path, thresholds: Path) -> None:
     root = tmp_path / "ci"
     _run(root, "env1", "MC", ssim=1.0)
-    _run(root, "env1", "FD", done=False)  # killed before DONE: does not count
+    _run(root, "env1", "FD", done=False)  # killed before DONE: does not count, and is named
     v = check.check_results(root, check.load_thresholds(thresholds))
-    assert [str(x) for x in v] == ["ci/env1/FD: finished runs = 0 violates at least 1"]
+    assert [str(x) for x in v] == [
+        f"{root}/env1/FD/v0/seed=0: run = unfinished (no DONE) violates finished",
+        "ci/env1/FD: finished runs = 0 violates at least 1"]
 
 
 def test_every_seed_is_checked(tmp_path: Path, thresholds: Path) -> None:
     root = tmp_path / "ci"
     _good(root)
+    _run(root, "env1", "MC", seed=1, ssim=1.0)
     _run(root, "env1", "FD", seed=1, completeness=0.2)
     v = check.check_results(root, check.load_thresholds(thresholds))
     assert [x.where for x in v] == ["ci/env1/FD/seed=1"]
@@ -101,9 +108,51 @@ def test_bad_thresholds_exit_2(tmp_path: Path, doc: dict, field: str, capsys) ->
 
 
 def test_unknown_experiment_and_missing_dir_exit_2(tmp_path: Path, thresholds: Path) -> None:
-    _run(tmp_path / "other", "env1", "MC", run={"experiment": "other"})
+    _run(tmp_path / "other", "env1", "MC", experiment="other")
     assert check.main([str(tmp_path / "other"), "--thresholds", str(thresholds)]) == 2
     assert check.main([str(tmp_path / "nope"), "--thresholds", str(thresholds)]) == 2
+
+
+def test_any_experiment_with_bounds_is_checked(tmp_path: Path) -> None:
+    p = tmp_path / "t.yaml"
+    p.write_text(yaml.safe_dump({"experiments": {"mine": {"*": {"Mine": {
+        "completeness": {"min": 0.99}}}}}}))
+    _run(tmp_path / "mine", "house", "Mine", experiment="mine")
+    v = check.check_results(tmp_path / "mine", check.load_thresholds(p))
+    assert [str(x) for x in v] == [
+        "mine/house/Mine/seed=0: completeness = 0.97 violates min 0.99"]
+    wild = tmp_path / "w.yaml"
+    wild.write_text(yaml.safe_dump({"experiments": {"*": {"*": {"*": {
+        "completeness": {"min": 0.5}}}}}}))
+    assert check.check_results(tmp_path / "mine", check.load_thresholds(wild)) == []
+
+
+@pytest.mark.parametrize("bound", [".nan", ".inf"])
+def test_non_finite_bound_is_refused(tmp_path: Path, bound: str, capsys) -> None:
+    p = tmp_path / "t.yaml"
+    p.write_text(f"experiments:\n  ci:\n    env1:\n      MC:\n        ssim: {{min: {bound}}}\n")
+    _good(tmp_path / "ci")
+    assert check.main([str(tmp_path / "ci"), "--thresholds", str(p)]) == 2
+    assert "not a finite number" in capsys.readouterr().err
+
+
+def test_infinite_metric_is_refused_naming_the_run(tmp_path: Path, thresholds: Path,
+                                                   capsys) -> None:
+    root = tmp_path / "ci"
+    _good(root)
+    mpath = next((root / "env1" / "FD").rglob("metrics.json"))
+    mpath.write_text(mpath.read_text().replace('"completeness": 0.97', '"completeness": Infinity'))
+    assert check.main([str(root), "--thresholds", str(thresholds)]) == 2
+    err = capsys.readouterr().err
+    assert str(mpath) in err and "completeness" in err
+
+
+def test_a_failed_run_fails_the_gate(tmp_path: Path, thresholds: Path) -> None:
+    root = tmp_path / "ci"
+    _good(root)
+    write_run(root, "env1", "DDS", 0, {}, done=False, failed="ValueError: boom")
+    v = check.check_results(root, check.load_thresholds(thresholds))
+    assert len(v) == 1 and "failed: ValueError: boom" in str(v[0])
 
 
 def test_repository_thresholds_file_is_valid() -> None:

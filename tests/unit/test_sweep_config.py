@@ -1,4 +1,4 @@
-"""Experiment and launcher configs compose; the sweep plan puts the reference method first."""
+"""Experiment and launcher configs compose; run folders are named by their settings."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 import yaml
 from hydra import compose, initialize_config_dir
 
-from eeslam.sweep import _sweep_lists, plan_sweep
+from eeslam.identity import settings_of, variant_label, variant_name
 
 ROOT = Path(__file__).resolve().parents[2]
 CONF = ROOT / "conf"
@@ -71,36 +71,31 @@ def test_method_choice_sets_agent_and_slam_and_cli_wins() -> None:
     assert crossed.agent.method == "FD" and "graph" in crossed.slam._target_.lower()
 
 
-def test_plan_sweep_reference_first_with_seeds() -> None:
-    jobs = plan_sweep("tiny", seeds=2, overrides=[SEARCH, "results_root=/r"])
-    assert [j.label for j in jobs] == [
-        "tiny/MC/seed=0", "tiny/MC/seed=1", "tiny/FD/seed=0", "tiny/FD/seed=1",
-        "tiny/Ours/seed=0", "tiny/Ours/seed=1"]
-    assert [j.is_reference for j in jobs] == [True, True, False, False, False, False]
-    assert jobs[3].run_dir == Path("/r/tiny/tiny/FD/seed=1")
+def test_hydra_dirs_name_the_variant_by_settings() -> None:
+    cfg = _hydra_cfg("+experiment=paper", "method=FD", "env=env2", "seed=1")
+    subdir = str(cfg.hydra.sweep._get_node("subdir")._value())
+    assert subdir.startswith("${env.name}/${method}/${eeslam_variant:") and \
+        subdir.endswith("/seed=${seed}")
+    plain = {k: v for k, v in cfg.items() if k != "hydra"}
+    key = variant_name(settings_of(plain))
+    assert len(key) == 10 and all(c in "0123456789abcdef" for c in key)
 
 
-def test_plan_sweep_user_override_replaces_a_param() -> None:
-    jobs = plan_sweep("tiny", overrides=[SEARCH, "agent=circle_fd,circle_mc"])
-    assert [j.label for j in jobs] == ["tiny/MC/seed=0", "tiny/FD/seed=0"]
+def test_variant_label_keeps_only_what_varies() -> None:
+    assert variant_label(["+experiment=paper", "method=FD", "env=env1", "seed=2",
+                          "progress=false", "agent.potential_scale=5", "slam=oracle"]) == \
+        "agent.potential_scale=5,slam=oracle"
+    assert variant_label(["hydra.run.dir=/x", "results_root=/r"]) == ""
 
 
-def test_paper_plan_has_twelve_runs_per_seed_mc_first() -> None:
-    jobs = plan_sweep("paper", seeds=1)
-    assert len(jobs) == 12
-    assert all(j.is_reference for j in jobs[:3]) and not any(j.is_reference for j in jobs[3:])
-    assert {j.run_dir.parts[-4] for j in jobs} == {"paper"}
-
-
-def test_sweep_lists_parse_hydra_syntax() -> None:
-    fixed, sweeps = _sweep_lists(["a=1", "b=x,y", "seed=range(0,3)", "+c=[1,2]"])
-    assert fixed == ["a=1", "+c=[1,2]"]
-    assert sweeps == [("b", ["x", "y"]), ("seed", ["0", "1", "2"])]
+def test_paper_experiment_is_one_multirun_over_methods_envs_seeds() -> None:
+    cfg = _hydra_cfg("+experiment=paper")
+    params = cfg.hydra.sweeper.params
+    assert "reference_method" not in cfg  # scoring is a later stage, not a run setting
+    assert set(params) == {"method", "env", "seed"}
 
 
 def test_paper_oracle_crosses_every_method_with_oracle_mapping() -> None:
-    jobs = plan_sweep("paper_oracle", overrides=["env=env1"])
-    assert [j.label for j in jobs] == ["env1/MC/seed=0", "env1/FD/seed=0", "env1/DDS/seed=0",
-                                       "env1/Ours/seed=0"]
-    assert all("slam=oracle" in j.overrides for j in jobs)
-    assert all(j.run_dir.parts[-4] == "paper_oracle" for j in jobs)
+    cfg = _hydra_cfg("+experiment=paper_oracle")
+    assert cfg.experiment_name == "paper_oracle"
+    assert str(cfg.hydra.sweeper.params.slam) == "oracle"

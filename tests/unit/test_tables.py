@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fake_runs import write_run, write_scores
 from scipy import stats
 
 from eeslam.cli.tables import main
@@ -38,8 +39,9 @@ def _run(env: str, method: str, k: int, rng: np.random.Generator, ssim_shift: fl
     M = min(1.0, p4.completeness_pct.value / 100.0)
     p3 = T3[(env, method)]
     m = {"path_length_m": L, "time_s": T, "completeness": M, "cost_j_per_m2": _costs(L, T, M, area),
-         "mse": p3.mse.value * j, "psnr_db": p3.psnr_db.value,
-         "ssim": min(1.0, p3.ssim.value * j + (ssim_shift if method == "Ours" else 0.0)),
+         "scores": {"mse": p3.mse.value * j, "psnr_db": p3.psnr_db.value,
+                    "ssim": min(1.0, p3.ssim.value * j
+                                + (ssim_shift if method == "Ours" else 0.0))},
          "collided": False, "termination": "map_done"}
     if method == "Ours":
         ex = T4[(env, "Ours/Explor")]
@@ -57,16 +59,19 @@ def _run(env: str, method: str, k: int, rng: np.random.Generator, ssim_shift: fl
 
 
 def _write_results(root: Path, n_seeds: int = 3, ssim_shift: float = -0.4) -> dict:
+    """Finished run folders close to the published rows; Table 3's numbers as scores."""
     rng = np.random.default_rng(7)
     written: dict = {}
+    scores: dict = {}
     for env in FOLDER:
         for method in ("MC", "FD", "DDS", "Ours"):
             for k in range(n_seeds):
-                d = root / FOLDER[env] / method / f"seed={k}"
-                d.mkdir(parents=True)
                 m = _run(env, method, k, rng, ssim_shift if env == "Env-3" else 0.0)
-                (d / "metrics.json").write_text(json.dumps(m), encoding="utf-8")
-                written[(env, method, k)] = m
+                three = m.pop("scores")
+                d = write_run(root, FOLDER[env], method, k, m, experiment="paper")
+                scores[d.relative_to(root).as_posix()] = three
+                written[(env, method, k)] = {**m, **three}
+    write_scores(root, scores)
     return written
 
 
@@ -127,7 +132,7 @@ def test_missing_metrics_is_named_and_allow_missing_marks_it(
         tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     root = tmp_path / "r"
     _write_results(root)
-    victim = root / "env2" / "DDS" / "seed=1"
+    victim = root / "env2" / "DDS" / "v0" / "seed=1"
     (victim / "metrics.json").unlink()
     with pytest.raises(EeslamInputError) as e:
         load_results(root)
@@ -137,21 +142,94 @@ def test_missing_metrics_is_named_and_allow_missing_marks_it(
     assert str(victim) in err and "Traceback" not in err
     assert main([str(root), "--out", str(tmp_path / "o"), "--allow-missing"]) == 0
     row = _csv(tmp_path / "o" / "table3.csv")[("Env-2", "DDS")]
-    assert row["n_seeds"] == "2" and "skipped" in row["status"] and str(victim) in row["status"]
+    assert row["n_seeds"] == "2" and "not counted" in row["status"]
+    assert str(victim) in row["status"]
 
 
-def test_method_without_runs_is_marked_missing(tmp_path: Path) -> None:
+def test_rows_are_what_is_on_disk_failed_runs_are_named(tmp_path: Path) -> None:
     root = tmp_path / "r"
-    _write_results(root)
+    _write_results(root, n_seeds=2)
     for p in sorted((root / "env3" / "FD").rglob("*"), reverse=True):
         p.unlink() if p.is_file() else p.rmdir()
-    with pytest.raises(EeslamInputError, match="no seed"):
-        make_tables(root, tmp_path / "o")
-    make_tables(root, tmp_path / "o", allow_missing=True)
+    write_run(root, "env3", "FD", 0, {}, done=False, failed="RuntimeError: boom",
+              experiment="paper")
+    make_tables(root, tmp_path / "o")
     row = _csv(tmp_path / "o" / "table4.csv")[("Env-3", "FD")]
     assert row["n_seeds"] == "0" and row["status"].startswith("missing")
+    assert "failed: RuntimeError: boom" in row["status"]
     md = (tmp_path / "o" / "table4.md").read_text(encoding="utf-8")
     assert "| Env-3 | FD | missing |" in md
+
+
+def test_a_custom_method_and_world_get_rows_beside_the_paper_ones(tmp_path: Path) -> None:
+    root = tmp_path / "r"
+    written = _write_results(root, n_seeds=2)
+    base = dict(written[("Env-1", "FD", 0)])
+    for k in (0, 1):
+        write_run(root, "env1", "Mine", k, {kk: base[kk] for kk in
+                                            ("path_length_m", "time_s", "completeness",
+                                             "cost_j_per_m2")}, experiment="paper")
+        write_run(root, "house", "FD", k, {kk: base[kk] for kk in
+                                           ("path_length_m", "time_s", "completeness",
+                                            "cost_j_per_m2")}, experiment="paper")
+    make_tables(root, tmp_path / "o")
+    t4 = _csv(tmp_path / "o" / "table4.csv")
+    assert [m for s, m in t4 if s == "Env-1"] == ["MC", "FD", "DDS", "Ours Explor",
+                                                  "Ours Exploit", "Mine"]
+    assert t4[("Env-1", "Mine")]["path_length_m_published"] == "-"
+    assert t4[("house", "FD")]["n_seeds"] == "2"
+    assert t4[("house", "FD")]["path_length_m_published"] == "-"
+    t3 = _csv(tmp_path / "o" / "table3.csv")
+    assert t3[("Env-1", "Mine")]["status"].startswith("missing (2 run(s), none")  # no MC run
+
+
+def test_two_variants_of_a_method_are_two_rows(tmp_path: Path) -> None:
+    root = tmp_path / "r"
+    m = {"path_length_m": 1.0, "time_s": 2.0, "completeness": 0.9,
+         "cost_j_per_m2": {"printed": 1.0}}
+    write_run(root, "env1", "FD", 0, m, variant="agent.potential_scale=1,aaaaaaaaaa",
+              label="agent.potential_scale=1")
+    write_run(root, "env1", "FD", 0, {**m, "path_length_m": 3.0},
+              variant="agent.potential_scale=5,bbbbbbbbbb", label="agent.potential_scale=5")
+    rs = load_results(root)
+    assert rs.methods == ("FD [agent.potential_scale=1 aaaaaaaa]",
+                          "FD [agent.potential_scale=5 bbbbbbbb]")
+    assert row_values(rs, "Env-1", rs.methods[1], "path_length_m").tolist() == [3.0]
+
+
+def test_status_names_collisions_and_step_limits(tmp_path: Path) -> None:
+    root = tmp_path / "r"
+    m = {"path_length_m": 1.0, "time_s": 2.0, "completeness": 0.9,
+         "cost_j_per_m2": {"printed": 1.0}}
+    write_run(root, "env1", "DDS", 0, {**m, "collided": True, "termination": "collision"})
+    write_run(root, "env1", "DDS", 1, {**m, "collided": False, "termination": "step_limit"})
+    write_run(root, "env1", "DDS", 2, {**m, "collided": False, "termination": "map_done"})
+    make_tables(root, tmp_path / "o")
+    row = _csv(tmp_path / "o" / "table4.csv")[("Env-1", "DDS")]
+    assert row["status"] == "1/3 collided; 1/3 step limit"
+
+
+@pytest.mark.parametrize("value", ["Infinity", "NaN", "-Infinity"])
+def test_non_finite_metrics_are_rejected_naming_the_run(tmp_path: Path, value: str) -> None:
+    root = tmp_path / "r"
+    d = write_run(root, "env1", "FD", 0, {"path_length_m": 1.0, "time_s": 2.0,
+                                          "completeness": 0.9, "cost_j_per_m2": {"printed": 1.0}})
+    text = (d / "metrics.json").read_text().replace('"time_s": 2.0', f'"time_s": {value}')
+    (d / "metrics.json").write_text(text)
+    with pytest.raises(EeslamInputError) as e:
+        load_results(root)
+    assert e.value.path == str(d / "metrics.json") and e.value.field == "time_s"
+
+
+def test_only_finished_runs_count(tmp_path: Path) -> None:
+    root = tmp_path / "r"
+    m = {"path_length_m": 1.0, "time_s": 2.0, "completeness": 0.9,
+         "cost_j_per_m2": {"printed": 1.0}}
+    write_run(root, "env1", "FD", 0, m)
+    write_run(root, "env1", "FD", 1, {**m, "path_length_m": 9.0}, done=False)
+    rs = load_results(root)
+    assert row_values(rs, "Env-1", "FD", "path_length_m").tolist() == [1.0]
+    assert [why for *_, why in rs.skipped] == ["unfinished (no DONE)"]
 
 
 @pytest.mark.parametrize("content,field", [
@@ -165,7 +243,7 @@ def test_method_without_runs_is_marked_missing(tmp_path: Path) -> None:
 def test_malformed_metrics_names_file_and_field(tmp_path: Path, content: str, field: str) -> None:
     root = tmp_path / "r"
     _write_results(root, n_seeds=2)
-    bad = root / "env1" / "MC" / "seed=0" / "metrics.json"
+    bad = root / "env1" / "MC" / "v0" / "seed=0" / "metrics.json"
     bad.write_text(content, encoding="utf-8")
     with pytest.raises(EeslamInputError) as e:
         load_results(root)
@@ -208,15 +286,13 @@ def test_compute_run_metrics_output_is_readable_by_the_tables(tmp_path: Path) ->
     t = np.arange(11) * 0.2
     traj = np.column_stack([t, 1 + 0.1 * np.arange(11), np.ones(11), np.zeros(11)])
     grid = OccupancyGrid(np.where(occ, OCCUPIED, FREE).astype(np.int8), world.spec)
-    m = compute_run_metrics(traj, traj, grid, world, reference_map=grid,
+    m = compute_run_metrics(traj, traj, grid, world,
                             phases=["explore"] * 6 + ["exploit"] * 5,
                             completeness_trace=np.linspace(0.5, 1.0, 11))
-    d = tmp_path / "r" / "env1" / "Ours" / "seed=0"
-    d.mkdir(parents=True)
-    (d / "metrics.json").write_text(json.dumps(m), encoding="utf-8")
-    rs = load_results(tmp_path / "r", allow_missing=True)
+    write_run(tmp_path / "r", "env1", "Ours", 0, m)
+    rs = load_results(tmp_path / "r")
     assert [r.method for r in rs.runs] == ["Ours"]
     np.testing.assert_allclose(row_values(rs, "Env-1", "Ours/Exploit", "path_length_m"), [1.0])
     np.testing.assert_allclose(row_values(rs, "Env-1", "Ours/Explor", "completeness_pct"),
                                [75.0])
-    assert np.isinf(row_values(rs, "Env-1", "Ours", "psnr_db")[0])
+    assert row_values(rs, "Env-1", "Ours", "psnr_db").size == 0  # not scored yet
