@@ -3,7 +3,9 @@
 # specific entry replaces a wildcard one for the same metric. Every (env, method) named here must
 # have a finished run. The bounds are regression guards placed with a margin around the values
 # this harness measured (noted beside them, 2026-12-13, shipped checkpoints), never the paper's
-# numbers. Cost is the `printed` formula (E = 0.5 L + T, A = M * area), in J/m^2.
+# numbers. Cost is the `printed` formula (E = 0.5 L + T, A = M * area), in J/m^2. `ssim` is the
+# scoring stage's: against the MC run of the same env and seed, [0, 1] intensities (re-measured
+# 2026-12-17 when scoring became its own stage: FD 0.940, DDS 0.918, Ours 0.877).
 experiments:
   ci:                                  # conf/experiment/ci.yaml: Env-1, seed 0, oracle mapping
                                        # (no-return beams clear 3.5 m, the backends' rule)

@@ -2,7 +2,7 @@
 
 Every config group under ``conf/`` is a ``_target_`` node; this module is the only place that
 instantiates them (``hydra.utils.instantiate``), so that YAML holds values only and every entry
-point (``eeslam-run``, the sweep driver, the tests through ``compose``) builds runs the same way.
+point (``eeslam-run``, its multiruns, the tests through ``compose``) builds runs the same way.
 
 Keys that describe a node rather than configure its target are removed before instantiating:
 ``name`` (the group's short name, used in paths) and ``method`` (the table row name) everywhere,

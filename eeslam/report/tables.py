@@ -102,7 +102,9 @@ def _status(rs: ResultsSet, scenario: str, row: str, n: int) -> str:
     marks += [f"not counted {folder}: {why}" for s, m, folder, why in rs.skipped
               if s == scenario and m == method]
     if n == 0 and summary["n"]:
-        marks.insert(0, f"{summary['n']} run(s), none with this column (not scored?)")
+        phase = row.rsplit("/", 1)[-1] if method != row else ""
+        marks.insert(0, f"no {phase.lower()} phase in {summary['n']} run(s)" if phase else
+                     f"{summary['n']} run(s), none scored (no MC run of the same env and seed?)")
     if n == 0:
         return "missing" + (f" ({'; '.join(marks)})" if marks else "")
     return "ok" if not marks else "; ".join(marks)

@@ -180,7 +180,7 @@ def test_a_custom_method_and_world_get_rows_beside_the_paper_ones(tmp_path: Path
     assert t4[("house", "FD")]["n_seeds"] == "2"
     assert t4[("house", "FD")]["path_length_m_published"] == "-"
     t3 = _csv(tmp_path / "o" / "table3.csv")
-    assert t3[("Env-1", "Mine")]["status"].startswith("missing (2 run(s), none")  # no MC run
+    assert t3[("Env-1", "Mine")]["status"].startswith("missing (2 run(s), none scored")
 
 
 def test_two_variants_of_a_method_are_two_rows(tmp_path: Path) -> None:
