@@ -126,6 +126,12 @@ def variant_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in settings.items() if k != "seed"}
 
 
+def row_settings(settings: Mapping[str, Any]) -> dict[str, Any]:
+    """The settings that make a *table row*: everything but the seed and the world (the same
+    method with the same settings in Env-1 and Env-2 is one row of the tables)."""
+    return {k: v for k, v in settings.items() if k not in ("seed", "env")}
+
+
 def variant_label(overrides: Iterable[str]) -> str:
     """A readable name from command-line overrides (Hydra's ``override_dirname`` idea): the
     overrides that are neither a place key nor presentation, sorted, joined by ``,``."""

@@ -30,6 +30,7 @@ from eeslam import factory
 from eeslam.errors import EeslamInputError
 from eeslam.identity import (
     describe_diff,
+    row_settings,
     settings_diff,
     settings_key,
     settings_of,
@@ -244,6 +245,7 @@ def _run_facts(cfg: DictConfig, settings: dict[str, Any], overrides: list[str],
         "variant": variant_name(settings, variant_label(overrides)),
         "variant_label": variant_label(overrides),
         "variant_key": settings_key(variant_settings(settings)),
+        "row_key": settings_key(row_settings(settings)),
         "settings_key": settings_key(settings),
         "termination": episode.termination,
         "n_steps": len(episode.steps),

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from eeslam.errors import EeslamInputError
+from eeslam.identity import row_settings, settings_key, stored_settings
 from eeslam.recording import DONE, METRICS, failure_reason, non_finite_fields
 from eeslam.report.published import SCENARIOS
 from eeslam.report.scoring import headline, read_scores
@@ -159,9 +160,10 @@ class _Found:
 
 
 def _identity(rel: str, m: dict | None) -> tuple[str, str, str, str]:
-    """``(env, method, variant, variant label)`` of a run folder: from ``metrics.json`` where it
-    says, else from the folder (``env/method/variant/seed=k``, or the older ``env/method/seed=k``
-    without a variant level)."""
+    """``(env, method, row, variant label)`` of a run folder: from ``metrics.json`` where it says
+    (``row`` = the run's ``row_key``: its settings less seed and world; :func:`_find` prefers the
+    key of the stored ``config.yaml``), else from the folder (``env/method/variant/seed=k``, or
+    the older ``env/method/seed=k`` without a variant level)."""
     run = (m or {}).get("run") if isinstance(m, dict) else None
     run = run if isinstance(run, dict) else {}
     parts = rel.split("/")
@@ -169,7 +171,8 @@ def _identity(rel: str, m: dict | None) -> tuple[str, str, str, str]:
     env_i, method_i = (-4, -3) if has_variant else (-3, -2)
     env = str(run.get("env") or (parts[env_i] if len(parts) >= -env_i else "?"))
     method = str(run.get("method") or (parts[method_i] if len(parts) >= -method_i else "?"))
-    variant = str(run.get("variant") or (parts[-2] if has_variant and len(parts) >= 2 else ""))
+    variant = str(run.get("row_key") or run.get("variant")
+                  or (parts[-2] if has_variant and len(parts) >= 2 else ""))
     return env, method, variant, str(run.get("variant_label") or "")
 
 
@@ -198,6 +201,9 @@ def _find(root: Path, allow_missing: bool) -> list[_Found]:
         if metrics is None and problem is None:
             continue
         env, method, variant, label = _identity(rel, metrics)
+        stored = stored_settings(d / "config.yaml")  # the row: the settings the run was made with
+        if stored is not None:
+            variant = settings_key(row_settings(stored))
         found.append(_Found(d, rel, env, method, variant, label, seed, metrics, problem))
     return found
 

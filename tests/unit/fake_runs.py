@@ -23,7 +23,8 @@ def write_run(root: Path, env: str, method: str, seed: int, metrics: dict[str, A
     d = root / env / method / variant / f"seed={seed}"
     d.mkdir(parents=True)
     (d / "config.yaml").write_text(yaml.safe_dump(
-        {"env": {"name": env}, "sim": {}, "seed": seed, "experiment_name": experiment}))
+        {"env": {"name": env}, "sim": {}, "seed": seed, "experiment_name": experiment,
+         "agent": {"name": method, "variant": variant}}))
     body = dict(metrics)
     body.setdefault("run", {})
     body["run"] = {"experiment": experiment, "env": env, "method": method, "seed": seed,

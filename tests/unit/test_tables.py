@@ -192,8 +192,9 @@ def test_two_variants_of_a_method_are_two_rows(tmp_path: Path) -> None:
     write_run(root, "env1", "FD", 0, {**m, "path_length_m": 3.0},
               variant="agent.potential_scale=5,bbbbbbbbbb", label="agent.potential_scale=5")
     rs = load_results(root)
-    assert rs.methods == ("FD [agent.potential_scale=1 aaaaaaaa]",
-                          "FD [agent.potential_scale=5 bbbbbbbb]")
+    assert len(rs.methods) == 2
+    assert rs.methods[0].startswith("FD [agent.potential_scale=1 ")
+    assert rs.methods[1].startswith("FD [agent.potential_scale=5 ")
     assert row_values(rs, "Env-1", rs.methods[1], "path_length_m").tolist() == [3.0]
 
 
