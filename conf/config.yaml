@@ -8,7 +8,7 @@ defaults:
   - reward: completeness
   # `method=MC|FD|DDS|Ours` picks an agent *and* the SLAM backend the paper paired it with
   # (conf/method/); `agent=... slam=...` given on the command line still win.
-  - optional method: null
+  - method: none
   - _self_
 
 seed: 0
