@@ -58,6 +58,31 @@ TRACKED_PACKAGES: tuple[str, ...] = (
 
 
 # ----------------------------------------------------------------------------- run state
+LOCK = ".lock"
+
+
+class RunBusy(RuntimeError):
+    """Another process holds the run folder's lock (it is running that run right now)."""
+
+
+@contextmanager
+def run_lock(run_dir: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``<run_dir>/.lock`` while the block runs (``flock``: released by
+    the kernel when the holder exits, even on SIGKILL, so no lock is ever stale); raises
+    :class:`RunBusy` at once when another process holds it."""
+    import fcntl
+
+    run_dir.mkdir(parents=True, exist_ok=True)
+    fd = os.open(run_dir / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise RunBusy(f"{run_dir}: another process is running this run") from None
+        yield
+    finally:
+        os.close(fd)
+
 def is_finished(run_dir: Path) -> bool:
     """A run folder is finished iff both ``metrics.json`` and ``DONE`` exist."""
     return (run_dir / METRICS).is_file() and (run_dir / DONE).is_file()

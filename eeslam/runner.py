@@ -42,6 +42,7 @@ from eeslam.identity import (
 from eeslam.recording import (
     RunRecorder,
     is_finished,
+    run_lock,
     mark_failed,
     non_finite_fields,
     read_metrics,
@@ -211,24 +212,28 @@ def run_one(
     EeslamInputError
         Bad input, or a finished run of *other* settings in the folder (without ``force``).
         Any exception leaves ``FAILED`` in the folder with its one-line reason.
+    RunBusy
+        Another process is running this run folder now (nothing is touched).
     """
     overrides = list(overrides or [])
     run_dir = Path(out_dir) if out_dir is not None else run_dir_of(cfg, overrides=overrides)
     force = bool(cfg.get("force", False)) if force is None else force
     settings = settings_of(cfg)
-    if not force and _reuse_or_refuse(run_dir, settings):
-        log.info("finished already with the same settings, skipped: %s", run_dir)
-        metrics = read_metrics(run_dir)
-        metrics.setdefault("run", {})["skipped"] = True
-        return metrics
-    recorder = RunRecorder(run_dir)
-    recorder.start(OmegaConf.to_yaml(cfg, resolve=True), run_meta(overrides))
-    with recorder.capture_log():
-        try:
-            return _run_and_record(cfg, settings, overrides, run_dir, recorder, bar_position)
-        except Exception as exc:
-            mark_failed(run_dir, f"{type(exc).__name__}: {exc}")
-            raise
+    with run_lock(run_dir):  # a second writer (another sweep on the same folder) gets RunBusy
+        if not force and _reuse_or_refuse(run_dir, settings):
+            log.info("finished already with the same settings, skipped: %s", run_dir)
+            metrics = read_metrics(run_dir)
+            metrics.setdefault("run", {})["skipped"] = True
+            return metrics
+        recorder = RunRecorder(run_dir)
+        recorder.start(OmegaConf.to_yaml(cfg, resolve=True), run_meta(overrides))
+        with recorder.capture_log():
+            try:
+                return _run_and_record(cfg, settings, overrides, run_dir, recorder,
+                                       bar_position)
+            except Exception as exc:
+                mark_failed(run_dir, f"{type(exc).__name__}: {exc}")
+                raise
 
 
 def _run_facts(cfg: DictConfig, settings: dict[str, Any], overrides: list[str],

@@ -18,6 +18,7 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
+from eeslam.cli.processes import exit_when_orphaned
 from eeslam.errors import EeslamInputError
 from eeslam.recording import FAILED, failure_reason, is_finished
 from eeslam.report.scoring import score_results
@@ -51,6 +52,9 @@ class ScoreAfterMultirun(Callback):
     def on_multirun_start(self, config: DictConfig, **kwargs: Any) -> None:
         self._t0 = time.time()
         ScoreAfterMultirun.last_failures = []
+
+    def on_job_start(self, config: DictConfig, **kwargs: Any) -> None:
+        exit_when_orphaned()  # a worker whose multirun was killed stops too
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
         ret = getattr(job_return, "_return_value", None)

@@ -61,3 +61,30 @@ def exit_on_sigterm() -> None:
     """Turn SIGTERM into ``SystemExit(143)`` so that ``finally`` blocks (and
     :func:`terminate_descendants`) run."""
     signal.signal(signal.SIGTERM, _raise_exit)
+
+
+WATCHDOG = "eeslam-orphan-watchdog"
+
+
+def exit_when_orphaned(poll_s: float = 1.0) -> bool:
+    """In a launcher's worker process: end this process as soon as its parent is gone (the
+    ``eeslam-run -m`` that started it was killed, even by SIGKILL, which no handler sees), so no
+    orphaned worker goes on writing run folders beside a restarted multirun. The run it was in
+    stays unfinished and is redone. Returns whether a watchdog thread was started (one per
+    process; none where the process has no parent process, e.g. the basic launcher)."""
+    import multiprocessing
+    import threading
+
+    if multiprocessing.parent_process() is None:
+        return False
+    if any(t.name == WATCHDOG for t in threading.enumerate()):
+        return False
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(poll_s)
+        os._exit(128 + signal.SIGTERM)
+
+    threading.Thread(target=watch, name=WATCHDOG, daemon=True).start()
+    return True

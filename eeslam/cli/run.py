@@ -31,7 +31,7 @@ from eeslam.cli.callbacks import ScoreAfterMultirun
 from eeslam.cli.processes import exit_on_sigterm, terminate_descendants
 from eeslam.errors import EeslamInputError
 from eeslam.paths import REPO_ROOT
-from eeslam.recording import is_finished, mark_failed
+from eeslam.recording import RunBusy, is_finished, mark_failed
 from eeslam.runner import run_one
 
 log = logging.getLogger("eeslam.cli.run")
@@ -53,6 +53,11 @@ def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
     multirun = hc.mode == RunMode.MULTIRUN
     try:
         return run_one(cfg, out_dir=out_dir, overrides=list(hc.overrides.task))
+    except RunBusy as exc:  # another sweep on the same folder runs it: leave it to that one
+        log.warning("%s", exc)
+        if not multirun:
+            outcome.error = str(exc)
+        return {"run": {"status": "busy in another process", "error": str(exc)}}
     except (EeslamInputError, OmegaConfBaseException, HydraException) as exc:
         outcome.error = " ".join(str(exc).split())  # one line
     except Exception as exc:

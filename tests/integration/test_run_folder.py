@@ -143,3 +143,30 @@ def test_cli_writes_hydra_run_dir(tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
     assert is_finished(out) and (out / "map.pgm").is_file() and (out / "run.log").is_file()
     assert "run tiny/FD/seed=0" in (out / "run.log").read_text()
+
+
+def test_a_run_held_by_another_process_is_left_alone(tmp_path: Path) -> None:
+    import multiprocessing as mp
+
+    from eeslam.recording import RunBusy, run_lock
+
+    cfg = _cfg(tmp_path, "agent=circle_fd")
+    run_dir = run_dir_of(cfg)
+    ready, release = mp.get_context("fork").Event(), mp.get_context("fork").Event()
+
+    def hold() -> None:
+        with run_lock(run_dir):
+            ready.set()
+            release.wait(30)
+
+    holder = mp.get_context("fork").Process(target=hold)
+    holder.start()
+    try:
+        assert ready.wait(30)
+        with pytest.raises(RunBusy, match="another process"):
+            run_one(cfg)
+        assert not (run_dir / "config.yaml").exists()  # nothing was touched
+    finally:
+        release.set()
+        holder.join(30)
+    assert run_one(cfg)["run"]["skipped"] is False  # the lock went with its holder
