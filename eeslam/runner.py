@@ -42,10 +42,10 @@ from eeslam.identity import (
 from eeslam.recording import (
     RunRecorder,
     is_finished,
-    run_lock,
     mark_failed,
     non_finite_fields,
     read_metrics,
+    run_lock,
     run_meta,
     write_map,
 )
