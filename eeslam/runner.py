@@ -50,6 +50,7 @@ from eeslam.recording import (
     write_map,
 )
 from eeslam.rollout import run_episode
+from eeslam.run_settings import check_run_settings
 from eeslam.types import FREE, OCCUPIED, UNKNOWN, EpisodeRecord, OccupancyGrid, Pose2D, StepRecord
 from eeslam.world.base import World
 from eeslam.world.coverage import explorable_mask
@@ -215,6 +216,7 @@ def run_one(
     RunBusy
         Another process is running this run folder now (nothing is touched).
     """
+    check_run_settings(cfg)
     overrides = list(overrides or [])
     run_dir = Path(out_dir) if out_dir is not None else run_dir_of(cfg, overrides=overrides)
     force = bool(cfg.get("force", False)) if force is None else force
