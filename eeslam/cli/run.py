@@ -28,6 +28,7 @@ from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
 
 from eeslam.cli.callbacks import ScoreAfterMultirun
+from eeslam.cli.compose_check import composition_error
 from eeslam.cli.processes import exit_on_sigterm, terminate_descendants
 from eeslam.errors import EeslamInputError
 from eeslam.paths import REPO_ROOT
@@ -84,6 +85,13 @@ def main() -> None:
     def _hydra_main(cfg: DictConfig) -> dict[str, Any]:
         return _task(cfg, outcome)
 
+    args = sys.argv[1:]
+    if "--verbose" in args:  # Hydra's own, full composition errors
+        sys.argv.remove("--verbose")
+    elif (error := composition_error(CONF_DIR, "config", args)) is not None:
+        print(f"eeslam-run: error: overrides: {error} (--verbose for Hydra's full message)",
+              file=sys.stderr)
+        sys.exit(2)
     multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
     if multirun:
         exit_on_sigterm()

@@ -47,3 +47,19 @@ def test_cli_refuses_a_fractional_seed(tmp_path) -> None:
                           timeout=120)
     assert proc.returncode == 2 and "seed: got 1.5" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["method=ours"], "Could not find 'method/ours' (available: DDS, FD, MC, Ours, none)"),
+    (["-m", "env=env1,nope"], "Could not find 'env/nope'"),
+    (["nosuchkey=3"], "Could not override 'nosuchkey'"),
+    (["seed=["], "no viable alternative"),
+])
+def test_composition_errors_are_one_line(argv: list[str], needle: str) -> None:
+    from eeslam.cli.compose_check import composition_error
+    from eeslam.paths import REPO_ROOT
+
+    error = composition_error(REPO_ROOT / "conf", "config", argv)
+    assert error is not None and needle in error and "\n" not in error
+    assert composition_error(REPO_ROOT / "conf", "config", ["-m", "env=env1,env2",
+                                                            "method=FD,MC"]) is None

@@ -1,0 +1,75 @@
+"""Hydra composition errors as one line, before Hydra starts (``--verbose`` for the full text).
+
+Hydra prints a composition error over several lines (the message, the available options, a hint
+about ``HYDRA_FULL_ERROR``). :func:`composition_error` composes the command line's config first —
+for a multirun, once per swept value (the other sweeps at their first value), so every group
+choice is tried — and returns the error as one line: ``overrides: Could not find 'method/ours'
+(available: DDS, FD, MC, Ours, none)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+
+from hydra import compose, initialize_config_dir
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.errors import HydraException
+from omegaconf.errors import OmegaConfBaseException
+
+#: Command-line flags after which Hydra does not compose a job (help, info, shell completion).
+NO_JOB_FLAGS = frozenset({"--help", "-h", "--hydra-help", "--info", "-i", "--cfg", "-c",
+                          "--shell-completion", "-sc", "--version"})
+
+
+def one_line(exc: BaseException) -> str:
+    """The first line of a Hydra/OmegaConf error, with the available options when it lists
+    them."""
+    text = str(exc) + ("\n" + str(exc.__cause__) if exc.__cause__ is not None else "")
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    if not lines:
+        return type(exc).__name__
+    head = lines[0]
+    if any(ln.startswith("Available options") for ln in lines):
+        start = next(i for i, ln in enumerate(lines) if ln.startswith("Available options"))
+        opts = []
+        for ln in lines[start + 1:]:
+            if ln.startswith(("Config search path", "provider=", "See ", "Set the")):
+                break
+            opts.append(ln)
+        return f"{head} (available: {', '.join(opts)})"
+    detail = next((ln for ln in lines[1:] if not ln.startswith(("See ", "Set the", "full_key",
+                                                                "object_type", "To append"))),
+                  "")
+    return f"{head} {detail}".strip()
+
+
+def _jobs(overrides: Sequence[str]) -> Iterator[list[str]]:
+    parsed = OverridesParser.create().parse_overrides(list(overrides))
+    fixed = [o.input_line for o in parsed if not o.is_sweep_override()]
+    sweeps = [(o.get_key_element(), list(o.sweep_string_iterator())) for o in parsed
+              if o.is_sweep_override()]
+    firsts = [f"{k}={vals[0]}" for k, vals in sweeps if vals]
+    yield [*fixed, *firsts]
+    for i, (key, vals) in enumerate(sweeps):
+        for v in vals[1:]:
+            yield [*fixed, *firsts[:i], f"{key}={v}", *firsts[i + 1:]]
+
+
+def composition_error(config_dir: Path, config_name: str, argv: Sequence[str]) -> str | None:
+    """The one-line composition error of a command line (``None`` when it composes)."""
+    if NO_JOB_FLAGS & set(argv):
+        return None
+    overrides = [a for a in argv if not a.startswith("-")]
+    try:
+        jobs = list(_jobs(overrides))
+    except HydraException as exc:
+        return one_line(exc)
+    try:
+        with initialize_config_dir(config_dir=str(config_dir), version_base="1.3",
+                                   job_name="check"):
+            for job in jobs:
+                compose(config_name, overrides=job, return_hydra_config=True)
+    except (HydraException, OmegaConfBaseException, ValueError) as exc:
+        return one_line(exc)
+    return None
