@@ -46,7 +46,7 @@ def one_line(exc: BaseException) -> str:
 
 def _jobs(overrides: Sequence[str]) -> Iterator[list[str]]:
     parsed = OverridesParser.create().parse_overrides(list(overrides))
-    fixed = [o.input_line for o in parsed if not o.is_sweep_override()]
+    fixed = [str(o.input_line) for o in parsed if not o.is_sweep_override()]
     sweeps = [(o.get_key_element(), list(o.sweep_string_iterator())) for o in parsed
               if o.is_sweep_override()]
     firsts = [f"{k}={vals[0]}" for k, vals in sweeps if vals]
