@@ -1,4 +1,8 @@
-"""``eeslam-tables RESULTS_DIR``: measured Tables 3–4 and the claims, beside the paper's values."""
+"""``eeslam-tables RESULTS_DIR``: measured Tables 3–4 and the claims, beside the paper's values.
+
+Exit code 0 when every run folder counted, 1 when the tables were written but some run failed,
+did not finish or was invalid (each is named, in the tables' status column and here), 2 on bad
+input."""
 
 from __future__ import annotations
 
@@ -34,16 +38,18 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(message)s")
     try:
-        paths = make_tables(args.results_dir, args.out, allow_missing=args.allow_missing,
-                            exploit=args.exploit, claims_cost_formula=args.claims_cost_formula,
-                            reference=args.reference, convention=args.convention,
-                            registered=args.registered)
+        paths, not_counted = make_tables(
+            args.results_dir, args.out, allow_missing=args.allow_missing, exploit=args.exploit,
+            claims_cost_formula=args.claims_cost_formula, reference=args.reference,
+            convention=args.convention, registered=args.registered)
     except EeslamInputError as exc:
         print(f"eeslam-tables: error: {exc}", file=sys.stderr)
         return 2
     for path in paths:
         print(path)
-    return 0
+    for _, _, folder, why in not_counted:
+        print(f"eeslam-tables: not counted: {folder}: {why}", file=sys.stderr)
+    return 1 if not_counted else 0
 
 
 if __name__ == "__main__":

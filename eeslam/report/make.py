@@ -63,9 +63,10 @@ def make_tables(
     reference: str = "mc",
     convention: str = DEFAULT_CONVENTION,
     registered: bool = False,
-) -> list[Path]:
+) -> tuple[list[Path], list[tuple[str, str, str, str]]]:
     """Score the runs (:func:`eeslam.report.scoring.score_results`), then write the measured
-    Tables 3–4 (md, csv, tex) and claims.md; returns the paths written."""
+    Tables 3–4 (md, csv, tex) and claims.md; returns the paths written and the run folders that
+    did not count (``(scenario, method, folder, reason)``: failed, unfinished or invalid)."""
     if exploit not in ("cumulative", "phase"):
         raise ValueError(f"exploit must be 'cumulative' or 'phase', got {exploit!r}")
     if reference not in REFERENCE_TEXT or convention not in CONVENTION_TEXT:
@@ -84,7 +85,7 @@ def make_tables(
                                                      published_dir), TABLE4_TITLE, h4,
                          _notes4(exploit))
     paths.append(write_claims(rs, out / "claims.md", claims_cost_formula, exploit))
-    return paths
+    return paths, list(rs.skipped)
 
 
 def write_claims(rs: ResultsSet, path: Path, cost_formula: str, exploit: str) -> Path:

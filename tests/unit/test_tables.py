@@ -82,7 +82,8 @@ def _csv(path: Path) -> dict[tuple[str, str], dict[str, str]]:
 
 def test_tables_and_claims_from_synthetic_seeds(tmp_path: Path) -> None:
     written = _write_results(tmp_path / "results")
-    paths = make_tables(tmp_path / "results", tmp_path / "out")
+    paths, not_counted = make_tables(tmp_path / "results", tmp_path / "out")
+    assert not_counted == []
     names = sorted(p.name for p in paths)
     assert names == sorted(["claims.md"] + [f"table{t}.{e}" for t in (3, 4)
                                            for e in ("md", "csv", "tex")])
@@ -140,7 +141,8 @@ def test_missing_metrics_is_named_and_allow_missing_marks_it(
     assert main([str(root), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert str(victim) in err and "Traceback" not in err
-    assert main([str(root), "--out", str(tmp_path / "o"), "--allow-missing"]) == 0
+    # the tables are written, and the exit code says a run did not count
+    assert main([str(root), "--out", str(tmp_path / "o"), "--allow-missing"]) == 1
     row = _csv(tmp_path / "o" / "table3.csv")[("Env-2", "DDS")]
     assert row["n_seeds"] == "2" and "not counted" in row["status"]
     assert str(victim) in row["status"]
