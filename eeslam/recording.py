@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from eeslam.atomic import atomic_write_json, atomic_write_text
+from eeslam.errors import EeslamInputError
 from eeslam.metrics import tum
 from eeslam.types import EpisodeRecord, OccupancyGrid, Pose2D
 from eeslam.world.ros_map import read_ros_map, write_ros_map
@@ -115,11 +116,15 @@ def non_finite_fields(node: Any, prefix: str = "") -> list[str]:
 
 
 def read_metrics(run_dir: Path) -> dict[str, Any]:
-    """Load ``metrics.json`` of a run folder."""
-    with open(run_dir / METRICS, encoding="utf-8") as fh:
-        data = json.load(fh)
+    """Load ``metrics.json`` of a run folder; :class:`EeslamInputError` naming the file when it
+    is unreadable, not UTF-8, not JSON or not an object."""
+    path = run_dir / METRICS
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        raise EeslamInputError(path, "file", f"unreadable metrics: {exc}") from None
     if not isinstance(data, dict):
-        raise ValueError(f"{run_dir / METRICS}: top level is not an object")
+        raise EeslamInputError(path, "<root>", "top level is not an object")
     return data
 
 

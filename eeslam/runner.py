@@ -223,10 +223,14 @@ def run_one(
     settings = settings_of(cfg)
     with run_lock(run_dir):  # a second writer (another sweep on the same folder) gets RunBusy
         if not force and _reuse_or_refuse(run_dir, settings):
-            log.info("finished already with the same settings, skipped: %s", run_dir)
-            metrics = read_metrics(run_dir)
-            metrics.setdefault("run", {})["skipped"] = True
-            return metrics
+            try:
+                metrics = read_metrics(run_dir)
+            except EeslamInputError as exc:  # finished in name only: run it again
+                log.warning("%s; running it again", exc)
+            else:
+                log.info("finished already with the same settings, skipped: %s", run_dir)
+                metrics.setdefault("run", {})["skipped"] = True
+                return metrics
         recorder = RunRecorder(run_dir)
         recorder.start(OmegaConf.to_yaml(cfg, resolve=True), run_meta(overrides))
         with recorder.capture_log():

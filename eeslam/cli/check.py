@@ -72,8 +72,9 @@ def load_thresholds(path: Path) -> dict[str, Any]:
     """Parse the thresholds file; raises :class:`EeslamInputError` naming the bad field."""
     try:
         doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise EeslamInputError(path, "file", f"cannot read: {exc}") from None
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise EeslamInputError(path, "file", f"cannot read: {' '.join(str(exc).split())}") \
+            from None
     if not isinstance(doc, dict) or not isinstance(doc.get("experiments"), dict):
         raise EeslamInputError(path, "experiments", "missing or not a mapping")
     for exp, envs in doc["experiments"].items():

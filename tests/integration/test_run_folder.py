@@ -170,3 +170,14 @@ def test_a_run_held_by_another_process_is_left_alone(tmp_path: Path) -> None:
         release.set()
         holder.join(30)
     assert run_one(cfg)["run"]["skipped"] is False  # the lock went with its holder
+
+
+@pytest.mark.parametrize("content", [b"\xff\xfe not utf-8", b"{broken", b"[1, 2]"])
+def test_a_corrupt_metrics_file_in_a_finished_folder_is_run_again(tmp_path: Path,
+                                                                  content: bytes) -> None:
+    cfg = _cfg(tmp_path, "agent=circle_fd")
+    run_one(cfg)
+    (run_dir_of(cfg) / "metrics.json").write_bytes(content)
+    again = run_one(cfg)
+    assert again["run"]["skipped"] is False and is_finished(run_dir_of(cfg))
+    assert json.loads((run_dir_of(cfg) / "metrics.json").read_text())["run"]["method"] == "FD"
