@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from eeslam.errors import EeslamInputError
 from eeslam.policy import Policy
 from eeslam.types import EpisodeRecord, Pose2D, StepRecord
 
@@ -43,9 +44,12 @@ def run_episode(
         if decision.stop_reason is not None:
             termination = decision.stop_reason
             break
-        _obs, reward, terminated, truncated, info = env.step(
-            np.asarray(decision.action, dtype=np.float32)
-        )
+        action = np.asarray(decision.action, dtype=np.float32)
+        if action.shape != (2,) or not np.all(np.isfinite(action)):
+            raise EeslamInputError(None, "policy", f"{type(policy).__name__} returned action "
+                                   f"{decision.action!r} at step {len(steps)}; expected two "
+                                   "finite numbers (a checkpoint with NaN weights?)")
+        _obs, reward, terminated, truncated, info = env.step(action)
         rec = StepRecord(
             t_s=float(info["t_s"]),
             pose_true=info["pose_true"],

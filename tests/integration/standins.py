@@ -167,3 +167,10 @@ class BrokenPolicy(CirclePolicy):
         from eeslam.errors import EeslamInputError
 
         raise EeslamInputError("ckpt.pt", "actor.weight", "shape (2, 64) does not fit (2, 32)")
+
+
+class NanPolicy(CirclePolicy):
+    """Drives with NaN, as a policy whose checkpoint holds NaN weights does."""
+
+    def act(self, inp: PolicyInput) -> Decision:
+        return Decision(np.array([np.nan, 0.0]), phase="explore")

@@ -181,3 +181,11 @@ def test_a_corrupt_metrics_file_in_a_finished_folder_is_run_again(tmp_path: Path
     again = run_one(cfg)
     assert again["run"]["skipped"] is False and is_finished(run_dir_of(cfg))
     assert json.loads((run_dir_of(cfg) / "metrics.json").read_text())["run"]["method"] == "FD"
+
+
+def test_a_policy_that_drives_with_nan_fails_in_one_line(tmp_path: Path) -> None:
+    cfg = _cfg(tmp_path, "agent=nan_driver")
+    with pytest.raises(EeslamInputError, match="returned action .*NaN weights"):
+        run_one(cfg)
+    reason = (run_dir_of(cfg) / "FAILED").read_text()
+    assert "NanPolicy returned action" in reason and not is_finished(run_dir_of(cfg))

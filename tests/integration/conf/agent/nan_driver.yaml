@@ -1,0 +1,5 @@
+name: nan_driver
+method: Mine
+_target_: standins.NanPolicy
+obs:
+  _target_: standins.StandinObs
