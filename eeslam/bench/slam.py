@@ -1,5 +1,6 @@
-"""SLAM benchmark: Intel figures of both backends, GTSAM solves of standard pose graphs,
-per-scan update rates in simulated Env-3, and branch and bound vs brute-force matching.
+"""SLAM benchmark: Intel figures of both backends (the full log and every 2nd scan; each beside
+raw odometry on the same scans, with a map PNG), GTSAM solves of standard pose graphs, per-scan
+update rates in simulated Env-3, and branch and bound vs brute-force matching.
 
 ``run() -> dict`` writes ``results/bench/slam.json`` atomically. ``ratio_vs_reference`` is the
 speed-up of branch-and-bound loop-closure matching over the brute-force correlative matcher
@@ -23,26 +24,55 @@ from eeslam.paths import REPO_ROOT, shared_data_path
 log = logging.getLogger(__name__)
 
 
-def _intel(backend: str, max_scans: int | None) -> dict[str, Any]:
+def _intel(backend: str, max_scans: int | None, every: int = 1,
+           map_png: Path | None = None) -> dict[str, Any]:
+    """One backend on the Intel log (every ``every``-th scan): relations error (``nan`` when
+    none survives the subsampling), APE against the corrected poses, scans/s, CPU s; raw
+    odometry's error and APE on the same scans as the reference; the map as a PNG."""
     from eeslam.cli.slam_bench import build_backend
     from eeslam.datasets.carmen import read_laser_log
     from eeslam.datasets.relations import read_relations
-    from eeslam.slam.log_runner import ape_vs_reference, run_on_log, score_relations, spec_for_log
+    from eeslam.errors import EeslamInputError
+    from eeslam.slam.log_runner import (
+        ape_vs_reference,
+        odometry_run,
+        run_on_log,
+        run_summary,
+        score_relations,
+        spec_for_log,
+        write_map_png,
+    )
 
     d = shared_data_path("intel_lab")
     lg = read_laser_log(d / "intel_scans_odom_abs_ts.json")
     ref = read_laser_log(d / "intel_scans_corrected_abs_ts.json")
+    t_ref, p_ref = np.array([r.t_s for r in ref.records]), ref.odom_array()
     rel_path = d / "intel.relations"
+    rel = read_relations(rel_path)
     slam = build_backend(backend)
-    cpu0 = time.process_time()
-    run = run_on_log(slam, lg, spec_for_log(lg, 0.05, 35.0), max_scans=max_scans)
-    cpu_s = time.process_time() - cpu0  # wall time is noisy on a shared machine
-    out = score_relations(run, read_relations(rel_path), str(rel_path), 0.01)
-    out["cpu_s"] = cpu_s
-    for k in ("n_loop_closures", "n_loop_searches", "n_global_searches", "n_global_closures"):
+    run = run_on_log(slam, lg, spec_for_log(lg, 0.05, 35.0), max_scans=max_scans, every=every)
+
+    def score(r: Any) -> dict[str, Any]:
+        try:
+            out = score_relations(r, rel, str(rel_path), 0.01)
+        except EeslamInputError:  # no relation left after subsampling
+            out = {"relations_used": 0, "trans_error_mean_m": float("nan"), **run_summary(r)}
+        out.update(ape_vs_reference(r, t_ref, p_ref))
+        return out
+
+    out = score(run)
+    for k in ("n_loop_closures", "n_loop_searches", "n_loop_skipped", "n_global_searches",
+              "n_global_closures", "n_diverged", "n_resamples"):
         if hasattr(slam, k):
             out[k] = int(getattr(slam, k))
-    out.update(ape_vs_reference(run, np.array([r.t_s for r in ref.records]), ref.odom_array()))
+    odo = score(odometry_run(lg, max_scans, every))
+    out["reference"] = "raw odometry on the same scans"
+    out.update({f"odometry_{k}": odo[k] for k in ("trans_error_mean_m", "ape_rmse_m")})
+    out["ape_ratio_vs_odometry"] = out["ape_rmse_m"] / odo["ape_rmse_m"]
+    if map_png is not None:
+        write_map_png(slam.occupancy(), map_png)
+        out["map_png"] = str(map_png.relative_to(REPO_ROOT) if map_png.is_relative_to(REPO_ROOT)
+                             else map_png)
     return out
 
 
@@ -85,22 +115,37 @@ def _env3_inputs(n_steps: int, seed: int) -> tuple[Any, list[Any]]:
 
 
 def _env3_rates(n_steps: int = 300, seed: int = 0) -> dict[str, Any]:
+    """Per-scan update rates and final errors in Env-3 at the simulator's 5 Hz and with 1 Hz
+    scans (every 5th step, the odometry increment spanning the skipped ones), beside raw
+    odometry's final error."""
     from eeslam.cli.slam_bench import build_backend
+    from eeslam.geometry import se2_between
     from eeslam.slam.base import SlamInput
+    from eeslam.types import Pose2D
 
     world, steps = _env3_inputs(n_steps, seed)
     out: dict[str, Any] = {"env3_steps": len(steps)}
-    for name in ("graph", "rbpf"):
-        slam = build_backend(name)
-        slam.reset(world.spec, steps[0].pose_odom, np.random.default_rng(seed))
-        t0 = time.perf_counter()
-        for s in steps:
-            slam.update(SlamInput(s.odom_delta, s.scan, s.t_s))
-        wall = time.perf_counter() - t0
-        est = slam.trajectory()[:, 1:3]
-        true = np.array([s.pose_true.as_array()[:2] for s in steps])
-        out[f"{name}_scans_per_s"] = len(steps) / wall
-        out[f"{name}_env3_final_error_m"] = float(np.hypot(*(est[-1] - true[-1])))
+    true = np.array([s.pose_true.as_array()[:2] for s in steps])
+    odo = np.array([s.pose_odom.as_array() for s in steps])
+    for every, tag in ((1, ""), (5, "_1hz")):
+        idx = np.arange(0, len(steps), every)
+        out[f"odometry_env3{tag}_final_error_m"] = float(np.hypot(*(odo[idx[-1], :2]
+                                                                   - true[idx[-1]])))
+        for name in ("graph", "rbpf"):
+            slam = build_backend(name)
+            slam.reset(world.spec, steps[0].pose_odom, np.random.default_rng(seed))
+            t0 = time.perf_counter()
+            for j, i in enumerate(idx):
+                s = steps[i]
+                d = s.odom_delta if every == 1 or j == 0 else Pose2D.from_array(
+                    se2_between(odo[idx[j - 1]], odo[i]))
+                slam.update(SlamInput(d, s.scan, s.t_s))
+            wall = time.perf_counter() - t0
+            est = slam.trajectory()[:, 1:3]
+            err = np.hypot(*(est - true[idx]).T)
+            out[f"{name}{tag}_scans_per_s"] = len(idx) / wall
+            out[f"{name}_env3{tag}_final_error_m"] = float(err[-1])
+            out[f"{name}_env3{tag}_mean_error_m"] = float(err.mean())
     return out
 
 
@@ -143,16 +188,18 @@ def run(intel_max_scans: int | None = None, out_path: Path | None = None) -> dic
     res: dict[str, Any] = {"area": "slam"}
     res.update(_bnb_vs_brute())
     res["pose_graphs"] = _g2o()
+    path = out_path or REPO_ROOT / "results" / "bench" / "slam.json"
     if shared_data_path("intel_lab", "intel.relations").is_file():
-        for b in ("graph", "rbpf"):
-            res[f"intel_{b}"] = _intel(b, intel_max_scans)
+        for every in (1, 2):
+            for b in ("graph", "rbpf"):
+                tag = f"intel_{b}" if every == 1 else f"intel_x{every}_{b}"
+                res[tag] = _intel(b, intel_max_scans, every, path.parent / f"slam_{tag}.png")
     else:
         res["intel_note"] = "shared Intel data not found"
     try:
         res.update(_env3_rates())
     except ImportError as exc:  # the simulator or world package is missing
         res["env3_note"] = f"skipped: {exc}"
-    path = out_path or REPO_ROOT / "results" / "bench" / "slam.json"
     atomic_write_json(path, res)
     return res
 

@@ -6,8 +6,11 @@ Example::
         --relations ../shared/data/intel_lab/intel.relations --backend graph \\
         --reference ../shared/data/intel_lab/intel_scans_corrected_abs_ts.json
 
-Prints one JSON object (relations metric, timing, optional evo APE). Bad input: a message on
-stderr and exit status 2, no traceback.
+Prints one JSON object (relations metric, timing, optional evo APE, and the same figures of raw
+odometry as the reference every backend must beat). ``--every 2`` feeds every 2nd scan (a
+sparser log; few relations survive, so score it by APE against ``--reference``).
+``--save-trajectory`` writes TUM (``evo_ape tum ref.tum est.tum`` reads it), ``--save-map`` a
+PNG. Bad input: a message on stderr and exit status 2, no traceback.
 """
 
 from __future__ import annotations
@@ -25,29 +28,41 @@ import yaml
 from eeslam.datasets.carmen import read_laser_log
 from eeslam.datasets.relations import read_relations
 from eeslam.errors import EeslamInputError
+from eeslam.metrics.tum import write_tum
 from eeslam.paths import REPO_ROOT
 from eeslam.slam.log_runner import (
+    LogRun,
     ape_vs_reference,
     finite_or_none,
+    odometry_run,
     run_on_log,
+    run_summary,
     score_relations,
     spec_for_log,
+    write_map_png,
 )
 
 log = logging.getLogger(__name__)
+_MISSING = object()
 
 
 def build_backend(name: str, overrides: dict[str, Any] | None = None) -> Any:
-    """Instantiate ``conf/slam/<name>.yaml`` (``graph`` or ``rbpf``) with ``overrides``."""
+    """Instantiate ``conf/slam/<name>.yaml`` (``graph`` or ``rbpf``) with ``overrides``
+    (``{"loop_search.min_score": 2.0}``: dotted keys, each must exist in the YAML)."""
     from hydra.utils import instantiate
     from omegaconf import OmegaConf
 
     path = REPO_ROOT / "conf" / "slam" / f"{name}.yaml"
-    cfg = OmegaConf.to_container(OmegaConf.load(path))
+    node = OmegaConf.load(path)
+    for key, value in (overrides or {}).items():  # dotted keys reach nested sections
+        if OmegaConf.select(node, key, default=_MISSING) is _MISSING:
+            raise EeslamInputError(str(path), key, "no such option")
+        OmegaConf.update(node, key, value, merge=False)
+    cfg = OmegaConf.to_container(node)
     assert isinstance(cfg, dict)
     for k in ("name", "method"):
         cfg.pop(k, None)
-    return instantiate(cfg, **(overrides or {}))
+    return instantiate(cfg, _convert_="all")
 
 
 def _parse_overrides(items: list[str]) -> dict[str, Any]:
@@ -81,21 +96,41 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     backend = build_backend(args.backend, _parse_overrides(args.param))
     res = float(getattr(backend, "res", args.resolution_m))
     spec = spec_for_log(lg, res, args.margin_m)
-    runlog = run_on_log(backend, lg, spec, seed=args.seed, max_scans=args.max_scans)
+    runlog = run_on_log(backend, lg, spec, seed=args.seed, max_scans=args.max_scans,
+                        every=args.every)
+    odo = odometry_run(lg, args.max_scans, args.every)
     out: dict[str, Any] = {"backend": args.backend, "log": str(args.log),
                            "relations": str(args.relations)}
-    out.update(score_relations(runlog, rel, str(args.relations), args.match_tolerance_s,
-                               args.time_offset_s))
+    out.update(_scores(runlog, rel, args))
     out["skipped_lines"] = int(lg.skipped_lines + rel.skipped_lines)
-    for k in ("n_loop_closures", "n_loop_searches", "n_resamples"):
+    for k in ("n_loop_closures", "n_loop_searches", "n_resamples", "n_diverged"):
         if hasattr(backend, k):
             out[k] = int(getattr(backend, k))
+    ref = {f"odometry_{k}": v for k, v in _scores(odo, rel, args).items()
+           if k.startswith(("trans_error", "rot_error", "ape_"))}
+    out.update(ref)
+    if args.save_trajectory:
+        write_tum(args.save_trajectory, runlog.trajectory)
+    if args.save_map:
+        write_map_png(backend.occupancy(), args.save_map)
+    return finite_or_none(out)
+
+
+def _scores(run: LogRun, rel: Any, args: argparse.Namespace) -> dict[str, Any]:
+    """Relations metric (``nan`` when no relation survives the subsampling) and, with
+    ``--reference``, APE."""
+    out: dict[str, Any]
+    try:
+        out = score_relations(run, rel, str(args.relations), args.match_tolerance_s,
+                              args.time_offset_s)
+    except EeslamInputError:
+        if args.every == 1:
+            raise
+        out = {"relations_used": 0, "trans_error_mean_m": float("nan"), **run_summary(run)}
     if args.reference:
         t_ref, p_ref = _read_reference(str(args.reference))
-        out.update(ape_vs_reference(runlog, t_ref, p_ref, args.match_tolerance_s))
-    if args.save_trajectory:
-        np.savetxt(args.save_trajectory, runlog.trajectory, header="t_s x_m y_m yaw_rad")
-    return finite_or_none(out)
+        out.update(ape_vs_reference(run, t_ref, p_ref, args.match_tolerance_s))
+    return out
 
 
 def parser() -> argparse.ArgumentParser:
@@ -116,7 +151,11 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--max-scans", type=int, default=None)
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
                    help="override a backend config value (YAML syntax), repeatable")
-    p.add_argument("--save-trajectory", default=None, help="write the estimate (t x y yaw)")
+    p.add_argument("--every", type=int, default=1,
+                   help="feed every N-th scan (N >= 1; odometry spans the skipped ones)")
+    p.add_argument("--save-trajectory", default=None,
+                   help="write the estimate as TUM (t x y z qx qy qz qw), for evo_ape")
+    p.add_argument("--save-map", default=None, help="write the final map as a PNG")
     return p
 
 

@@ -1,43 +1,47 @@
 """Cartographer-style 2-D graph SLAM (Hess, Kohler, Rapp, Andor: "Real-Time Loop Closure in 2D
 LIDAR SLAM", ICRA 2016).
 
-Local trajectory builder (§IV): the pose is extrapolated with odometry, corrected by real-time
-correlative scan matching against the matching submap (branch and bound over a small window),
-then refined by nonlinear least squares on the bilinearly smoothed probability grid (Eq. 13);
-the scan is inserted into the two active submaps unless Cartographer's motion filter finds it
-too close (time, distance, angle) to the last node: then it only updates the tracked pose.
+Local trajectory builder (§IV): :class:`eeslam.slam.local_slam.LocalSlam` (odometry
+extrapolation, motion-scaled real-time correlative matching, refinement with a time-weighted
+odometry prior, divergence check, motion filter, submap insertion). Settings: one frozen record
+per component (:mod:`eeslam.slam.graph_options`); the option names below are
+``section.key`` of ``conf/slam/graph.yaml``.
 
 Global optimiser (§V): every trajectory node and every submap is a ``Pose2`` variable; nodes are
 tied to the submaps they were inserted into and to the previous node by the local SLAM poses;
-every ``loop_search_every_n_nodes``-th node is matched by branch and bound (precomputed max-pooled
-grids, Algorithm 3) against the *finished* submaps within ``loop_max_distance_m``, each sampled
-at ``loop_sampling_ratio`` and at most ``loop_max_searches_per_node`` of them (if
-``loop_shrink_to_fit``, only at poses that keep the scan inside the submap's grid: Cartographer's
-``ShrinkToFit``); a match scoring at least ``loop_min_score`` becomes a robust (Huber/Cauchy)
-constraint. Cartographer's
-global constraint search (``MatchFullSubmap``: the whole submap, every rotation, score at least
-``global_localization_min_score``) covers the finished submaps beyond that distance for a
-fraction ``global_sampling_ratio`` of the pairs, once ``global_constraint_search_after_n_seconds``
-have passed since the last loop closure (:mod:`eeslam.slam.constraint_builder`). The graph is
-solved with GTSAM Levenberg–Marquardt every ``optimise_every_n_nodes`` nodes and, if
-``min_nodes_between_solves`` > 0, that many nodes after a loop closure; the pose covariance is
-the GTSAM marginal of the last solved node plus the local constraints since. The map is rendered
-from the submaps at their optimised poses, incrementally (:class:`SubmapRenderer`).
+every ``loop_search.every_n_nodes``-th node is matched by branch and bound (max-pooled grids
+precomputed once per finished submap, Algorithm 3) against the *finished* submaps within
+``loop_search.max_distance_m``, each sampled at ``loop_search.sampling_ratio`` and at most
+``loop_search.max_searches_per_node`` of them (with ``loop_search.shrink_to_fit`` only at poses
+that keep the scan inside the submap's grid: Cartographer's ``ShrinkToFit``); with
+``loop_search.retry_after_m`` > 0 a submap whose search failed is not searched again until the
+node estimate has moved that far or the graph was solved. A match scoring at least
+``loop_search.min_score`` becomes a robust (Huber/Cauchy) constraint. Cartographer's global
+constraint search (``MatchFullSubmap``: the whole submap, every rotation, score at least
+``global_search.min_score``) covers the finished submaps beyond that distance for a fraction
+``global_search.sampling_ratio`` of the pairs, once ``global_search.after_n_seconds`` have
+passed since the last loop closure (:mod:`eeslam.slam.constraint_builder`). The graph is solved
+with GTSAM Levenberg–Marquardt every ``solver.optimise_every_n_nodes`` nodes and, if
+``solver.min_nodes_between_solves`` > 0, that many nodes after a loop closure; the pose
+covariance is the GTSAM marginal of the last solved node plus the local constraints since. The
+map is rendered from the submaps at their optimised poses, incrementally
+(:class:`SubmapRenderer`).
 """
 
 from __future__ import annotations
 
 import logging
 import math
+from typing import Any
 
 import numpy as np
 
 from eeslam.geometry import se2_between, se2_compose, se2_inverse, wrap_angle
 from eeslam.slam.base import SlamInput
 from eeslam.slam.constraint_builder import FixedRatioSampler, match_full_submap, match_local
+from eeslam.slam.graph_options import GraphSlamOptions, options_from_mapping, options_to_dict
+from eeslam.slam.local_slam import LocalSlam
 from eeslam.slam.pose_graph import PoseGraph, make_noise
-from eeslam.slam.probability_grid import ProbabilityGrid
-from eeslam.slam.scan_matching import branch_and_bound, precompute_pyramid, refine_pose
 from eeslam.slam.scan_points import scan_to_points, transform_points, voxel_filter
 from eeslam.slam.submaps import Submap, SubmapRenderer
 from eeslam.types import GridSpec, OccupancyGrid, Pose2D
@@ -48,104 +52,24 @@ SUBMAP_KEY0 = 1 << 40  #: GTSAM key of submap 0 (node keys are 0, 1, 2, ...)
 
 
 class GraphSlam:
-    """Cartographer-style submap + pose-graph SLAM. All constructor arguments are config values
-    (``conf/slam/graph.yaml``); angles in degrees where the name says so."""
+    """Cartographer-style submap + pose-graph SLAM: a :class:`LocalSlam` plus the pose graph
+    and its loop-closure searches. Configured by one :class:`GraphSlamOptions` (or its nested
+    sections as keyword mappings, as ``conf/slam/graph.yaml`` holds them)."""
 
     name = "graph"
 
-    def __init__(
-        self,
-        resolution_m: float = 0.05,
-        max_range_m: float = 30.0,
-        missing_ray_length_m: float = 5.0,
-        scans_per_submap: int = 20,
-        voxel_filter_m: float = 0.05,
-        loop_voxel_filter_m: float = 0.1,
-        hit_probability: float = 0.7,
-        miss_probability: float = 0.4,
-        min_probability: float = 0.12,
-        max_probability: float = 0.97,
-        csm_linear_window_m: float = 0.15,
-        csm_angular_window_deg: float = 10.0,
-        csm_levels: int = 3,
-        csm_translation_delta_cost_weight: float = 0.1,
-        csm_rotation_delta_cost_weight: float = 0.1,
-        refine_occupied_weight: float = 1.0,
-        refine_translation_weight: float = 10.0,
-        refine_rotation_weight: float = 40.0,
-        refine_iterations: int = 15,
-        motion_filter_max_time_s: float = 5.0,
-        motion_filter_max_distance_m: float = 0.0,
-        motion_filter_max_angle_deg: float = 0.0,
-        loop_search_every_n_nodes: int = 3,
-        loop_sampling_ratio: float = 1.0,
-        loop_max_searches_per_node: int = 0,
-        loop_max_distance_m: float = 10.0,
-        loop_max_distance_range_fraction: float = 0.5,
-        loop_linear_window_m: float = 5.0,
-        loop_angular_window_deg: float = 30.0,
-        loop_window_sigmas: float = 0.0,
-        loop_min_linear_window_m: float = 0.3,
-        loop_min_angular_window_deg: float = 5.0,
-        loop_min_score: float = 0.55,
-        loop_min_node_gap: int = 0,
-        loop_min_overlap: float = 0.0,
-        loop_levels: int = 7,
-        loop_shrink_to_fit: bool = False,
-        global_sampling_ratio: float = 0.0,
-        global_constraint_search_after_n_seconds: float = 10.0,
-        global_localization_min_score: float = 0.6,
-        optimise_every_n_nodes: int = 30,
-        min_nodes_between_solves: int = 5,
-        local_sigmas: tuple[float, float, float] = (0.02, 0.02, 0.01),
-        loop_sigmas: tuple[float, float, float] = (0.05, 0.05, 0.02),
-        robust_loss: str = "huber",
-        robust_k: float = 1.345,
-        occupied_threshold: float = 0.55,
-        free_threshold: float = 0.45,
-    ) -> None:
-        self.res = float(resolution_m)
-        self.max_range_m = float(max_range_m)
-        self.missing_ray_m = float(missing_ray_length_m)
-        self.scans_per_submap = max(2, int(scans_per_submap))
-        self.voxel_m = float(voxel_filter_m)
-        self.loop_voxel_m = float(loop_voxel_filter_m)
-        self.probs = (hit_probability, miss_probability, min_probability, max_probability)
-        self.csm = (float(csm_linear_window_m), math.radians(csm_angular_window_deg),
-                    int(csm_levels))
-        self.csm_costs = (float(csm_translation_delta_cost_weight),
-                          float(csm_rotation_delta_cost_weight))
-        self.refine_w = (float(refine_occupied_weight), float(refine_translation_weight),
-                         float(refine_rotation_weight), int(refine_iterations))
-        self.motion_filter = (float(motion_filter_max_time_s), float(motion_filter_max_distance_m),
-                              math.radians(motion_filter_max_angle_deg))
-        self.loop_every = max(1, int(loop_search_every_n_nodes))
-        self.loop_ratio = float(loop_sampling_ratio)
-        self.loop_max_per_node = int(loop_max_searches_per_node)
-        self.loop_max_d = float(loop_max_distance_m)
-        self.loop_max_d_frac = float(loop_max_distance_range_fraction)
-        self.loop_win = (float(loop_linear_window_m), math.radians(loop_angular_window_deg))
-        self.loop_win_sigmas = float(loop_window_sigmas)
-        self.loop_win_min = (float(loop_min_linear_window_m),
-                             math.radians(loop_min_angular_window_deg))
-        self.loop_min_score = float(loop_min_score)
-        self.loop_min_gap = int(loop_min_node_gap)
-        self.loop_min_overlap = float(loop_min_overlap)
-        self.loop_levels = int(loop_levels)
-        self.loop_shrink = bool(loop_shrink_to_fit)
-        self.global_ratio = float(global_sampling_ratio)  # 0: no global search
-        self.global_after_s = float(global_constraint_search_after_n_seconds)
-        self.global_min_score = float(global_localization_min_score)
-        self.opt_every = max(1, int(optimise_every_n_nodes))
-        self.min_between = int(min_nodes_between_solves)  # <= 0: loops do not trigger solves
-        self.local_sigmas = np.asarray(list(local_sigmas), dtype=np.float64)
-        self.loop_noise = make_noise(np.asarray(list(loop_sigmas), dtype=np.float64),
-                                     robust=robust_loss, robust_k=robust_k)
-        self.thresholds = (float(occupied_threshold), float(free_threshold))
+    def __init__(self, options: GraphSlamOptions | None = None, **sections: Any) -> None:
+        if options is not None and sections:
+            options = options_from_mapping({**options_to_dict(options), **sections})
+        self.opts = options if options is not None else options_from_mapping(sections)
+        o = self.opts
+        self.res = o.submaps.resolution_m
+        self.local_sigmas = np.asarray(o.solver.local_sigmas, dtype=np.float64)
+        self.loop_noise = make_noise(np.asarray(o.solver.loop_sigmas, dtype=np.float64),
+                                     robust=o.solver.robust_loss, robust_k=o.solver.robust_k)
         self.n_loop_closures = 0
         self.n_loop_searches = 0
-        self.local_pose = np.zeros(3)
-        self.scan_range_m = self.max_range_m
+        self.local = LocalSlam(o)
         self.global_from_local = np.zeros(3)
         self.solved_cov = np.zeros((3, 3))
         self.nodes_since_solve = 0
@@ -154,10 +78,8 @@ class GraphSlam:
     def reset(self, spec: GridSpec, initial_pose: Pose2D, rng: np.random.Generator) -> None:
         self.spec = spec
         self.rng = rng
-        self.local_pose = initial_pose.as_array()
+        self.local.reset(initial_pose.as_array())
         self.global_from_local = np.zeros(3)
-        self.submaps: list[Submap] = []
-        self.active: list[Submap] = []
         self.node_local: list[np.ndarray] = []
         self.node_points: list[np.ndarray] = []
         self.node_t: list[float] = []
@@ -168,69 +90,44 @@ class GraphSlam:
         self.solved_cov = np.diag(self.local_sigmas**2) * 1e-2
         self.nodes_since_solve = 0
         self.track: list[tuple[int, np.ndarray, float]] = []  # (node, pose in node frame, t_s)
-        self.renderer = SubmapRenderer(spec, self.thresholds)
+        self.renderer = SubmapRenderer(spec, (self.opts.output.occupied_threshold,
+                                              self.opts.output.free_threshold))
         self.solved_submap_max = -1
         self._fin_poses = np.zeros((0, 3))
         self.map_version = 0
         self._occ: tuple[int, OccupancyGrid] | None = None
         self.n_loop_closures = 0
         self.n_loop_searches = 0
+        self.n_loop_skipped = 0
         self.n_global_searches = 0
         self.n_global_closures = 0
         self.n_solves = 0
-        self.global_sampler = FixedRatioSampler(self.global_ratio)
+        self.global_sampler = FixedRatioSampler(self.opts.global_search.sampling_ratio)
         self.last_connection_t_s = -math.inf  # latest loop-closure node time (or the first)
+        self._failed: dict[int, tuple[np.ndarray, int]] = {}  # submap -> (node pose, n_solves)
 
-    # ---- local SLAM -----------------------------------------------------------------------
-    def _match_local(self, predicted: np.ndarray, pts: np.ndarray) -> np.ndarray:
-        sm = self.active[0]
-        lin, ang, levels = self.csm
-        w_occ, w_t, w_r, iters = self.refine_w
-        if sm.grid.n_inserted == 0 or pts.shape[0] < 3 or (iters == 0 and lin <= 0 and ang <= 0):
-            return predicted
-        g = sm.grid
-        world = transform_points(predicted, pts)
-        margin = lin + (2**levels + 2) * g.resolution_m + np.max(np.abs(pts)) * math.sin(ang)
-        prob, origin = g.window(world.min(axis=0) - margin, world.max(axis=0) + margin)
-        start = predicted
-        if lin > 0 or ang > 0:
-            pyr, pad = precompute_pyramid(prob, levels, g.p_min)
-            m = branch_and_bound(pyr, pad, origin, g.resolution_m, pts, predicted, lin, ang,
-                                 0.0, g.p_min, *self.csm_costs)
-            start = predicted if m is None else m.pose
-        if iters == 0:
-            return start
-        # Cartographer: translation prior at the prediction, rotation prior at the CSM result
-        prior = np.array([predicted[0], predicted[1], start[2]])
-        return refine_pose(prob, origin, g.resolution_m, pts, start, prior,
-                           w_occ, w_t, w_r, iters, g.p_min)
+    @property
+    def submaps(self) -> list[Submap]:
+        return self.local.submaps
 
-    def _insert(self, pose: np.ndarray, hits: np.ndarray, misses: np.ndarray, node: int) -> None:
-        if not self.active or self.active[-1].grid.n_inserted >= self.scans_per_submap // 2:
-            hp, mp, pmin, pmax = self.probs
-            half_m = min(self.max_range_m, self.scan_range_m + 0.5, 10.0)
-            grid = ProbabilityGrid(self.res, pose[:2], half_m, hp, mp, pmin, pmax)
-            sm = Submap(len(self.submaps), np.array([pose[0], pose[1], 0.0]), grid)
-            self.submaps.append(sm)
-            self.active.append(sm)
-            gpose = se2_compose(self.global_from_local, sm.local_pose)
-            self.graph.add_variable(SUBMAP_KEY0 + sm.index, gpose)
-        ends = transform_points(pose, np.vstack([hits, misses]))
-        is_hit = np.r_[np.ones(len(hits), bool), np.zeros(len(misses), bool)]
-        for sm in self.active:
-            sm.grid.insert(pose[:2], ends, is_hit)
-            sm.node_ids.append(node)
-            rel = se2_between(sm.local_pose, pose)
-            self.graph.add_between(SUBMAP_KEY0 + sm.index, node, rel, self.local_noise)
-        if self.active[0].grid.n_inserted >= self.scans_per_submap:
-            done = self.active.pop(0)
-            done.finish(self.loop_levels)
+    @property
+    def active(self) -> list[Submap]:
+        return self.local.active
+
+    @property
+    def local_pose(self) -> np.ndarray:
+        return self.local.pose
+
+    @property
+    def n_diverged(self) -> int:
+        return self.local.n_diverged
 
     # ---- global SLAM ----------------------------------------------------------------------
     def _search_loops(self, node: int) -> int:
+        ls = self.opts.loop_search
         pts = self._loop_points(node)
         node_g = self.graph.pose(node)
-        max_d = min(self.loop_max_d, self.loop_max_d_frac * self.scan_range_m)
+        max_d = min(ls.max_distance_m, ls.max_distance_range_fraction * self.local.scan_range_m)
         lin_w, ang_w = self._loop_window()
         fin = self._finished_poses()
         dist = np.hypot(fin[:, 0] - node_g[0], fin[:, 1] - node_g[1])
@@ -239,35 +136,51 @@ class GraphSlam:
         for i in range(len(fin)):
             sm = self.submaps[i]
             if (sm.pyramid is None or node in sm.node_ids
-                    or sm.node_ids[-1] > node - self.loop_min_gap):
+                    or sm.node_ids[-1] > node - ls.min_node_gap):
                 continue
             if dist[i] > max_d:
                 far.append(sm)
-            elif sm.sample(self.loop_ratio):  # Cartographer: distance gate, then the sampler
-                cands.append((sm, fin[i]))
-        if self.loop_max_per_node > 0:
+            elif self._may_succeed(sm, node_g) and sm.sample(ls.sampling_ratio):
+                cands.append((sm, fin[i]))  # Cartographer: distance gate, then the sampler
+        if ls.max_searches_per_node > 0:
             # oldest submaps first: recent ones are already tied to the node by the local
             # constraints, the loop-closure information is in the old ones
-            cands = cands[:self.loop_max_per_node]
-        w_occ, _, _, iters = self.refine_w
+            cands = cands[:ls.max_searches_per_node]
+        w_occ, iters = self.opts.refinement.occupied_space_weight, self.opts.refinement.iterations
         found = 0
         for sm, sm_g in cands:
             guess = se2_compose(sm.local_pose, se2_between(sm_g, node_g))
-            if sm.grid.known_fraction(transform_points(guess, pts)) < self.loop_min_overlap:
+            if sm.grid.known_fraction(transform_points(guess, pts)) < ls.min_overlap:
                 continue  # scan mostly outside the submap: matches would slide into it
             self.n_loop_searches += 1
-            m = match_local(sm, pts, guess, lin_w, ang_w, self.loop_min_score, w_occ, iters,
-                            self.loop_shrink)
+            m = match_local(sm, pts, guess, lin_w, ang_w, ls.min_score, w_occ, iters,
+                            ls.shrink_to_fit)
             if m is not None:
                 self._add_loop(sm, node, m[0])
+                self._failed.pop(sm.index, None)
                 found += 1
+            else:
+                self._failed[sm.index] = (node_g, self.n_solves)
         self.n_loop_closures += found
         return found + self._search_global(node, pts, far)
 
+    def _may_succeed(self, sm: Submap, node_g: np.ndarray) -> bool:
+        """Search scheduling: after a failed search of ``sm`` skip it until the node estimate
+        has moved ``loop_search.retry_after_m`` from the failed one or the graph was solved
+        (the same window around nearly the same guess cannot succeed); 0: always search."""
+        retry = self.opts.loop_search.retry_after_m
+        last = self._failed.get(sm.index)
+        if retry <= 0 or last is None or last[1] != self.n_solves:
+            return True
+        if math.hypot(node_g[0] - last[0][0], node_g[1] - last[0][1]) >= retry:
+            return True
+        self.n_loop_skipped += 1
+        return False
+
     def _loop_points(self, node: int) -> np.ndarray:
-        """Loop-closure points: a ``loop_voxel_filter_m`` grid, or the finer local set if
-        that leaves fewer than 100."""
-        pts = voxel_filter(self.node_points[node], self.loop_voxel_m)
+        """Loop-closure points: a ``loop_search.voxel_filter_m`` grid, or the finer local set
+        if that leaves fewer than 100."""
+        pts = voxel_filter(self.node_points[node], self.opts.loop_search.voxel_filter_m)
         return pts if pts.shape[0] >= 100 else self.node_points[node]
 
     def _search_global(self, node: int, pts: np.ndarray, far: list[Submap]) -> int:
@@ -276,16 +189,17 @@ class GraphSlam:
         last loop closure, every finished submap beyond the local search distance is matched
         in full (whole submap, all rotations) for a fraction ``global_sampling_ratio`` of the
         (node, submap) pairs (one sampler for the trajectory)."""
-        if (self.global_ratio <= 0.0
-                or self.node_t[node] - self.last_connection_t_s < self.global_after_s):
+        gs = self.opts.global_search
+        if (gs.sampling_ratio <= 0.0
+                or self.node_t[node] - self.last_connection_t_s < gs.after_n_seconds):
             return 0
-        w_occ, _, _, iters = self.refine_w
+        w_occ, iters = self.opts.refinement.occupied_space_weight, self.opts.refinement.iterations
         found = 0
         for sm in far:
             if not self.global_sampler.pulse():
                 continue
             self.n_global_searches += 1
-            m = match_full_submap(sm, pts, self.global_min_score, w_occ, iters)
+            m = match_full_submap(sm, pts, gs.min_score, w_occ, iters)
             if m is not None:
                 self._add_loop(sm, node, m[0])
                 found += 1
@@ -312,13 +226,16 @@ class GraphSlam:
         """Search window: ``loop_window_sigmas`` standard deviations of the current pose
         (an upper bound of the node-submap uncertainty), clipped to the configured min/max;
         ``loop_window_sigmas = 0`` keeps the fixed maximum window (Cartographer's)."""
-        if self.loop_win_sigmas <= 0:
-            return self.loop_win
+        ls = self.opts.loop_search
+        lin_max, ang_max = ls.linear_search_window_m, math.radians(ls.angular_search_window_deg)
+        if ls.window_sigmas <= 0:
+            return lin_max, ang_max
         cov = self.covariance
         sig_xy = math.sqrt(max(float(np.linalg.eigvalsh(cov[:2, :2]).max()), 0.0))
         sig_th = math.sqrt(max(float(cov[2, 2]), 0.0))
-        lin = min(max(self.loop_win_sigmas * sig_xy, self.loop_win_min[0]), self.loop_win[0])
-        ang = min(max(self.loop_win_sigmas * sig_th, self.loop_win_min[1]), self.loop_win[1])
+        lin = min(max(ls.window_sigmas * sig_xy, ls.min_linear_window_m), lin_max)
+        ang = min(max(ls.window_sigmas * sig_th, math.radians(ls.min_angular_window_deg)),
+                  ang_max)
         return lin, ang
 
     def _solve(self) -> None:
@@ -337,49 +254,46 @@ class GraphSlam:
         self._fin_poses = np.zeros((0, 3))
         self.map_version += 1
 
-    def _similar(self, pose: np.ndarray, t_s: float) -> bool:
-        """Cartographer's ``MotionFilter::IsSimilar`` against the last node (local frame); off
-        when both the distance and the angle threshold are 0 (the constructor default)."""
-        max_t, max_d, max_a = self.motion_filter
-        if not self.node_local or (max_d <= 0.0 and max_a <= 0.0):
-            return False
-        last = self.node_local[-1]
-        return (t_s - self.node_t[-1] <= max_t
-                and math.hypot(pose[0] - last[0], pose[1] - last[1]) <= max_d
-                and abs(float(wrap_angle(pose[2] - last[2]))) <= max_a)
-
     def update(self, inp: SlamInput) -> None:
-        predicted = se2_compose(self.local_pose, inp.odom_delta.as_array())
-        hits, misses = scan_to_points(inp.scan, self.max_range_m, self.missing_ray_m)
-        self.scan_range_m = min(self.max_range_m, inp.scan.range_max_m)
-        pts = voxel_filter(hits, self.voxel_m)
-        pose = self._match_local(predicted, pts) if self.active else predicted
-        self.local_pose = pose
-        if self._similar(pose, float(inp.t_s)):
+        o = self.opts
+        hits, misses = scan_to_points(inp.scan, o.range.max_range_m, o.range.missing_ray_length_m)
+        pts = voxel_filter(hits, o.range.voxel_filter_m)
+        t_s = float(inp.t_s)
+        node = len(self.node_local)
+        res = self.local.add_scan(inp.odom_delta.as_array(), hits, misses, pts, t_s,
+                                  inp.scan.range_max_m, node)
+        pose = res.pose
+        if not res.inserted:
             # tracked but not inserted: no node, no submap update (Cartographer semantics)
             ref = len(self.node_local) - 1
-            self.track.append((ref, se2_between(self.node_local[ref], pose), float(inp.t_s)))
+            self.track.append((ref, se2_between(self.node_local[ref], pose), t_s))
             return
-        node = len(self.node_local)
-        self.track.append((node, np.zeros(3), float(inp.t_s)))
+        self.track.append((node, np.zeros(3), t_s))
         self.node_local.append(pose)
         self.node_points.append(pts)
-        self.node_t.append(float(inp.t_s))
+        self.node_t.append(t_s)
         self.graph.add_variable(node, se2_compose(self.global_from_local, pose))
         if node == 0:
-            self.last_connection_t_s = float(inp.t_s)  # the global search gate counts from here
+            self.last_connection_t_s = t_s  # the global search gate counts from here
             self.graph.add_prior(0, se2_compose(self.global_from_local, pose),
                                  np.array([1e-4, 1e-4, 1e-5]))
         else:
             rel = se2_between(self.node_local[node - 1], pose)
             self.graph.add_between(node - 1, node, rel, self.local_noise)
-        self._insert(pose, hits, misses, node)
+        if res.new_submap is not None:
+            sm = res.new_submap
+            self.graph.add_variable(SUBMAP_KEY0 + sm.index,
+                                    se2_compose(self.global_from_local, sm.local_pose))
+        for sm in res.submaps:
+            self.graph.add_between(SUBMAP_KEY0 + sm.index, node,
+                                   se2_between(sm.local_pose, pose), self.local_noise)
         self.map_version += 1
         self.nodes_since_solve += 1
-        if node % self.loop_every == 0 and pts.shape[0] >= 3:
+        if node % max(1, o.loop_search.every_n_nodes) == 0 and pts.shape[0] >= 3:
             self.pending_loops += self._search_loops(node)
-        if (self.nodes_since_solve >= self.opt_every
-                or (self.pending_loops and 0 < self.min_between <= self.nodes_since_solve)):
+        between = o.solver.min_nodes_between_solves
+        if (self.nodes_since_solve >= max(1, o.solver.optimise_every_n_nodes)
+                or (self.pending_loops and 0 < between <= self.nodes_since_solve)):
             self._solve()
 
     # ---- outputs --------------------------------------------------------------------------
@@ -390,7 +304,7 @@ class GraphSlam:
 
     @property
     def pose(self) -> Pose2D:
-        return Pose2D.from_array(se2_compose(self.global_from_local, self.local_pose))
+        return Pose2D.from_array(se2_compose(self.global_from_local, self.local.pose))
 
     @property
     def covariance(self) -> np.ndarray:

@@ -9,16 +9,18 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from eeslam.atomic import atomic_write_bytes
 from eeslam.datasets.carmen import LaserLog
 from eeslam.datasets.relations import Relations, relation_errors
 from eeslam.errors import EeslamInputError
 from eeslam.geometry import se2_between
 from eeslam.slam.base import SlamBackend, SlamInput
-from eeslam.types import GridSpec, Pose2D
+from eeslam.types import GridSpec, OccupancyGrid, Pose2D
 
 
 @dataclass(frozen=True)
@@ -29,6 +31,8 @@ class LogRun:
     wall_s: float
     scans: int
     log_duration_s: float
+    cpu_s: float = float("nan")  #: process CPU time of the updates (s)
+    every: int = 1  #: every ``every``-th laser record was fed
 
 
 def spec_for_log(log: LaserLog, resolution_m: float, margin_m: float) -> GridSpec:
@@ -41,22 +45,35 @@ def spec_for_log(log: LaserLog, resolution_m: float, margin_m: float) -> GridSpe
     return GridSpec(resolution_m, float(lo[0]), float(lo[1]), int(n[0]), int(n[1]))
 
 
-def run_on_log(backend: SlamBackend, log: LaserLog, spec: GridSpec, seed: int = 0,
-               max_scans: int | None = None) -> LogRun:
-    """Feed every laser record (odometry increment + scan) to ``backend``; time the updates."""
+def subsample(log: LaserLog, every: int, max_scans: int | None = None) -> list[Any]:
+    """The first ``max_scans`` records (all if ``None``), then every ``every``-th of them
+    (from the first): a sparser log with the same odometry (increments span the skipped
+    records)."""
+    if every < 1:
+        raise EeslamInputError(None, "--every", f"must be >= 1, got {every}")
     recs = log.records[: max_scans] if max_scans else log.records
+    return list(recs[::every])
+
+
+def run_on_log(backend: SlamBackend, log: LaserLog, spec: GridSpec, seed: int = 0,
+               max_scans: int | None = None, every: int = 1) -> LogRun:
+    """Feed every ``every``-th laser record (odometry increment since the last fed record +
+    scan) to ``backend``; time the updates (wall and process CPU)."""
+    recs = subsample(log, every, max_scans)
     od = np.array([r.odom_pose.as_array() for r in recs])
     backend.reset(spec, Pose2D(0.0, 0.0, 0.0), np.random.default_rng(seed))
     deltas = se2_between(np.vstack([od[:1], od[:-1]]), od)
     t0 = time.perf_counter()
+    c0 = time.process_time()
     for rec, d in zip(recs, deltas):
         backend.update(SlamInput(Pose2D.from_array(d), rec.scan, rec.t_s))
     fin = getattr(backend, "finalize", None)
     if callable(fin):
         fin()
     wall = time.perf_counter() - t0
+    cpu = time.process_time() - c0
     dur = recs[-1].t_s - recs[0].t_s if recs else 0.0
-    return LogRun(backend.trajectory(), wall, len(recs), float(dur))
+    return LogRun(backend.trajectory(), wall, len(recs), float(dur), cpu, every)
 
 
 def score_relations(run: LogRun, rel: Relations, rel_path: str, tolerance_s: float,
@@ -71,14 +88,23 @@ def score_relations(run: LogRun, rel: Relations, rel_path: str, tolerance_s: flo
             "(e.g. relative vs absolute timestamps) — use a log on the relations' clock or "
             "--time-offset-s")
     out: dict[str, Any] = dict(errs.summary())
-    out.update({
-        "match_tolerance_s": tolerance_s,
+    out["match_tolerance_s"] = tolerance_s
+    out.update(run_summary(run))
+    return out
+
+
+def run_summary(run: LogRun) -> dict[str, Any]:
+    """Scans fed, wall and CPU seconds and the rates (``scans_per_cpu_s`` is the one-core
+    figure on a shared machine)."""
+    return {
         "scans": run.scans,
+        "every": run.every,
         "wall_s": run.wall_s,
+        "cpu_s": run.cpu_s,
         "log_duration_s": run.log_duration_s,
         "scans_per_s": run.scans / run.wall_s if run.wall_s > 0 else float("nan"),
-    })
-    return out
+        "scans_per_cpu_s": run.scans / run.cpu_s if run.cpu_s > 0 else float("nan"),
+    }
 
 
 def ape_vs_reference(run: LogRun, ref_t_s: np.ndarray, ref_poses: np.ndarray,
@@ -113,3 +139,30 @@ def finite_or_none(d: dict[str, Any]) -> dict[str, Any]:
     """JSON-safe copy: NaN/inf floats become ``None``."""
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
             for k, v in d.items()}
+
+
+def odometry_run(log: LaserLog, max_scans: int | None = None, every: int = 1) -> LogRun:
+    """Raw odometry as a trajectory (in the frame of the first fed pose): the reference every
+    backend must beat on the same log."""
+    recs = subsample(log, every, max_scans)
+    od = np.array([r.odom_pose.as_array() for r in recs])
+    rel = se2_between(od[0], od)
+    traj = np.column_stack([[r.t_s for r in recs], rel])
+    dur = recs[-1].t_s - recs[0].t_s if recs else 0.0
+    return LogRun(traj, 0.0, len(recs), float(dur), 0.0, every)
+
+
+def write_map_png(grid: OccupancyGrid, path: str | Path) -> None:
+    """The map as an 8-bit PNG in map_server's colours (free 254, occupied 0, unknown 205;
+    row 0 at the top), written atomically."""
+    import cv2
+
+    from eeslam.world.ros_map import encode_pixels, grid_to_ros_image_rows
+
+    data = np.asarray(grid.data)
+    pix = encode_pixels(data, "trinary" if np.isin(data, (-1, 0, 100)).all() else "raw")
+    ok, buf = cv2.imencode(".png", np.ascontiguousarray(grid_to_ros_image_rows(pix)))
+    if not ok:
+        raise OSError(f"{path}: PNG encoding failed")
+    atomic_write_bytes(Path(path), buf.tobytes())
+

@@ -121,9 +121,11 @@ class ProbabilityGrid:
         p = 1.0 - 1.0 / (1.0 + np.exp(self.log_odds))
         return np.where(self.known, p, np.float32(self.p_min)).astype(np.float32)
 
-    def window(self, xy_min: np.ndarray, xy_max: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Probability (as :meth:`probability`) of the cells covering ``[xy_min, xy_max]``
-        (clipped to the grid) and the window's origin ``(x, y)``."""
+    def window(self, xy_min: np.ndarray, xy_max: np.ndarray, unknown: float | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
+        """Probability (as :meth:`probability`; unknown cells ``unknown``, default ``p_min``)
+        of the cells covering ``[xy_min, xy_max]`` (clipped to the grid) and the window's
+        origin ``(x, y)``."""
         ny, nx = self.log_odds.shape
         res = self.resolution_m
         c0 = int(np.clip(np.floor((xy_min[0] - self.origin_xy[0]) / res), 0, nx - 1))
@@ -132,7 +134,7 @@ class ProbabilityGrid:
         r1 = int(np.clip(np.ceil((xy_max[1] - self.origin_xy[1]) / res) + 1, r0 + 1, ny))
         lo = self.log_odds[r0:r1, c0:c1]
         p = (1.0 - 1.0 / (1.0 + np.exp(lo))).astype(np.float32)
-        p[~self.known[r0:r1, c0:c1]] = np.float32(self.p_min)
+        p[~self.known[r0:r1, c0:c1]] = np.float32(self.p_min if unknown is None else unknown)
         return p, self.origin_xy + np.array([c0, r0]) * res
 
     def known_fraction(self, xy: np.ndarray) -> float:

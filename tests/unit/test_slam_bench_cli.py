@@ -64,9 +64,10 @@ def test_cli_runs_graph_on_a_carmen_log(tmp_path: Path, capsys: pytest.CaptureFi
         assert k in out
     assert out["scans"] == 40 and out["relations_used"] == 9
     rc = main(["--log", str(log), "--relations", str(rel), "--backend", "graph",
-               "--margin-m", "5", "--param", "csm_linear_window_m=0",
-               "--param", "csm_angular_window_deg=0", "--param", "refine_iterations=0",
-               "--param", "loop_min_score=2.0"])  # odometry only
+               "--margin-m", "5",
+               "--param", "real_time_csm.use_online_correlative_scan_matching=false",
+               "--param", "refinement.iterations=0",
+               "--param", "loop_search.min_score=2.0"])  # odometry only
     odo = json.loads(capsys.readouterr().out)
     assert odo["trans_error_mean_m"] > 0.04
     assert out["trans_error_mean_m"] < 0.5 * odo["trans_error_mean_m"]

@@ -15,6 +15,7 @@ from eeslam.slam.constraint_builder import (
     match_local,
 )
 from eeslam.slam.graph import GraphSlam
+from eeslam.slam.graph_options import GraphSlamOptions, with_overrides
 from eeslam.slam.probability_grid import ProbabilityGrid
 from eeslam.slam.scan_points import scan_to_points, transform_points
 from eeslam.slam.submaps import Submap
@@ -63,8 +64,10 @@ def test_full_submap_match_needs_no_initial_pose() -> None:
 def _run(**kw: float) -> GraphSlam:
     world, truth, deltas, scans = make_sequence(np.random.default_rng(2), yaw_bias_rad=0.004,
                                                 step_m=0.15, laps=1.0)
-    slam = GraphSlam(csm_linear_window_m=0.0, csm_angular_window_deg=0.0, refine_iterations=0,
-                     loop_min_score=2.0, **kw)  # no local loop closure can pass
+    slam = GraphSlam(with_overrides(GraphSlamOptions(), {
+        "real_time_csm.use_online_correlative_scan_matching": False,
+        "refinement.iterations": 0, "loop_search.min_score": 2.0,  # no local loop closure
+        **{f"global_search.{k}": v for k, v in kw.items()}}))
     slam.reset(world.spec, Pose2D.from_array(truth[0]), np.random.default_rng(0))
     for d, s in zip(deltas, scans):
         slam.update(SlamInput(Pose2D.from_array(d), s, s.stamp_s))
@@ -75,14 +78,14 @@ def _run(**kw: float) -> GraphSlam:
 def test_global_search_gates_and_determinism() -> None:
     off = _run()  # constructor default: global search off
     assert off.n_global_searches == 0
-    never = _run(global_sampling_ratio=1.0, global_constraint_search_after_n_seconds=1e9)
+    never = _run(sampling_ratio=1.0, after_n_seconds=1e9)
     assert never.n_global_searches == 0
     # every pair beyond the local distance once the time gate is open, none accepted
-    rejected = _run(global_sampling_ratio=1.0, global_localization_min_score=2.0)
+    rejected = _run(sampling_ratio=1.0, min_score=2.0)
     assert rejected.n_global_searches > 0 and rejected.n_global_closures == 0
-    sampled = _run(global_sampling_ratio=0.1)
+    sampled = _run(sampling_ratio=0.1)
     assert 0 < sampled.n_global_searches < 0.2 * rejected.n_global_searches
-    again = _run(global_sampling_ratio=0.1)
+    again = _run(sampling_ratio=0.1)
     assert sampled.n_global_closures == again.n_global_closures
     assert np.array_equal(sampled.trajectory(), again.trajectory())
 

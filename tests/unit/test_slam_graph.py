@@ -10,6 +10,7 @@ import pytest
 from eeslam.geometry import se2_compose, se2_inverse
 from eeslam.slam.base import SlamBackend, SlamInput
 from eeslam.slam.graph import GraphSlam
+from eeslam.slam.graph_options import GraphSlamOptions, with_overrides
 from eeslam.slam.pose_graph import PoseGraph, make_noise
 from eeslam.slam.probability_grid import ProbabilityGrid
 from eeslam.slam.scan_matching import branch_and_bound, precompute_pyramid, refine_pose
@@ -65,12 +66,20 @@ def _run(slam: GraphSlam, world, truth, deltas, scans) -> np.ndarray:
 def test_loop_closure_cuts_drift_on_simulated_loop() -> None:
     rng = np.random.default_rng(2)
     world, truth, deltas, scans = make_sequence(rng, yaw_bias_rad=0.006, step_m=0.15)
-    base = dict(csm_linear_window_m=0.0, csm_angular_window_deg=0.0, refine_iterations=0,
-                scans_per_submap=20, loop_max_distance_m=8.0,
-                loop_max_distance_range_fraction=10.0)
-    closed = GraphSlam(**base)
+    # odometry-only local SLAM, every scan a node, every finished submap within 8 m searched
+    # at every 3rd node, solved every 30 nodes and 5 after a closure: the loop-closure
+    # mechanics alone (the shipped sampling is tested on Intel and in the sim)
+    base = with_overrides(GraphSlamOptions(), {
+        "real_time_csm.use_online_correlative_scan_matching": False,
+        "refinement.iterations": 0, "submaps.scans_per_submap": 20,
+        "motion_filter.max_distance_m": 0.0, "motion_filter.max_angle_deg": 0.0,
+        "loop_search.every_n_nodes": 3, "loop_search.sampling_ratio": 1.0,
+        "loop_search.max_searches_per_node": 0,
+        "solver.optimise_every_n_nodes": 30, "solver.min_nodes_between_solves": 5,
+        "loop_search.max_distance_m": 8.0, "loop_search.max_distance_range_fraction": 10.0})
+    closed = GraphSlam(base)
     traces = _run(closed, world, truth, deltas, scans)
-    open_ = GraphSlam(**base, loop_min_score=2.0)  # no loop closure can pass
+    open_ = GraphSlam(base, loop_search={"min_score": 2.0})  # no loop closure can pass
     _run(open_, world, truth, deltas, scans)
     assert isinstance(closed, SlamBackend)
     assert closed.n_loop_closures > 0 and open_.n_loop_closures == 0

@@ -36,7 +36,8 @@ def _assert_render_matches_full(slam: GraphSlam) -> None:
     assert slam.occupancy() is occ  # cached until the map changes
     done = [s for s in slam.submaps if s.finished] + slam.active
     acc, seen = render_submaps(slam.spec, done, [slam._submap_global(s) for s in done])
-    full = to_ros(acc, seen, *slam.thresholds)
+    full = to_ros(acc, seen, slam.opts.output.occupied_threshold,
+                  slam.opts.output.free_threshold)
     # the incremental sum adds finished submaps in another order: float32 rounding only
     assert np.mean(occ.data != full) < 1e-3
 
@@ -44,10 +45,10 @@ def _assert_render_matches_full(slam: GraphSlam) -> None:
 def test_graph_motion_filter_tracks_every_scan_but_inserts_few() -> None:
     rng = np.random.default_rng(2)
     world, truth, deltas, scans = make_sequence(rng, yaw_bias_rad=0.002, step_m=0.05, laps=0.5)
-    slam = GraphSlam(motion_filter_max_distance_m=0.2, motion_filter_max_angle_deg=5.0,
-                     loop_sampling_ratio=0.3, loop_search_every_n_nodes=1,
-                     optimise_every_n_nodes=20, min_nodes_between_solves=0,
-                     scans_per_submap=10)
+    slam = GraphSlam(motion_filter={"max_distance_m": 0.2, "max_angle_deg": 5.0},
+                     loop_search={"sampling_ratio": 0.3, "every_n_nodes": 1},
+                     solver={"optimise_every_n_nodes": 20, "min_nodes_between_solves": 0},
+                     submaps={"scans_per_submap": 10})
     n_checks = _feed(slam, world, truth, deltas, scans, check_every=15)
     assert n_checks > 5 and slam.n_solves > 0
     n_nodes = len(slam.node_local)

@@ -1,0 +1,98 @@
+"""One source of defaults: ``conf/slam/*.yaml`` equals what the code (and so the tests) build,
+and the graph backend's options records behave (nested YAML, named errors, motion-scaled
+windows, time-weighted priors)."""
+
+from __future__ import annotations
+
+import inspect
+import math
+
+import numpy as np
+import pytest
+import yaml
+from hydra import compose, initialize_config_dir
+
+from eeslam.errors import EeslamInputError
+from eeslam.factory import build_slam
+from eeslam.paths import REPO_ROOT
+from eeslam.slam.graph import GraphSlam
+from eeslam.slam.graph_options import (
+    GraphSlamOptions,
+    RealTimeCsmOptions,
+    RefinementOptions,
+    options_from_mapping,
+    options_to_dict,
+    with_overrides,
+)
+from eeslam.slam.local_slam import prior_weights, search_window
+from eeslam.slam.rbpf import RbpfSlam
+
+CONF = REPO_ROOT / "conf"
+
+
+def _yaml(name: str) -> dict:
+    data = yaml.safe_load((CONF / "slam" / f"{name}.yaml").read_text())
+    for k in ("_target_", "name", "method"):
+        data.pop(k, None)
+    return data
+
+
+def test_graph_yaml_equals_the_options_defaults() -> None:
+    data = _yaml("graph")
+    assert options_from_mapping(data) == GraphSlamOptions()
+    # ... and holds every option (no default lives only in the code)
+    assert data == options_to_dict(GraphSlamOptions())
+
+
+def test_rbpf_yaml_equals_the_constructor_defaults() -> None:
+    data = _yaml("rbpf")
+    sig = inspect.signature(RbpfSlam.__init__).parameters
+    defaults = {k: p.default for k, p in sig.items() if k != "self"}
+    assert set(data) == set(defaults)
+    for k, v in data.items():
+        d = defaults[k]
+        assert (list(d) if isinstance(d, tuple) else d) == pytest.approx(v), k
+
+
+def test_the_factory_builds_the_default_backend() -> None:
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("config", overrides=["slam=graph", "slam.loop_search.min_score=0.6"])
+    slam = build_slam(cfg)
+    assert isinstance(slam, GraphSlam)
+    assert slam.opts == with_overrides(GraphSlamOptions(), {"loop_search.min_score": 0.6})
+    assert slam.opts.solver.local_sigmas == (0.02, 0.02, 0.01)
+
+
+def test_unknown_options_name_their_field() -> None:
+    with pytest.raises(EeslamInputError, match=r"slam\.loop_search\.min_scroe"):
+        options_from_mapping({"loop_search": {"min_scroe": 0.5}})
+    with pytest.raises(EeslamInputError, match=r"slam\.csm"):
+        options_from_mapping({"csm": {}})
+    with pytest.raises(EeslamInputError, match="3 values"):
+        options_from_mapping({"solver": {"loop_sigmas": [0.1, 0.1]}})
+    with pytest.raises(EeslamInputError, match="SECTION.KEY"):
+        with_overrides(GraphSlamOptions(), {"min_score": 0.5})
+
+
+def test_search_window_grows_with_motion_and_is_clipped() -> None:
+    o = RealTimeCsmOptions()
+    rest = search_window(o, np.zeros(3))
+    assert rest == pytest.approx((o.linear_search_window_m,
+                                  math.radians(o.angular_search_window_deg)))
+    lin, ang = search_window(o, np.array([1.0, 0.0, 0.3]))
+    assert lin == pytest.approx(o.linear_search_window_m + o.linear_window_per_m)
+    assert ang == pytest.approx(math.radians(o.angular_search_window_deg
+                                             + o.angular_window_deg_per_m) + 0.3 * 0.2)
+    far = search_window(o, np.array([50.0, 0.0, 3.0]))
+    assert far == pytest.approx((o.max_linear_search_window_m,
+                                 math.radians(o.max_angular_search_window_deg)))
+
+
+def test_prior_weights_fall_with_elapsed_time_and_distance() -> None:
+    o = RefinementOptions(prior_reference_period_s=0.1, prior_reference_distance_m=0.2)
+    assert prior_weights(o, 0.05, 0.0) == (o.translation_weight, o.rotation_weight)
+    w_t, w_r = prior_weights(o, 0.4, 0.0)  # 4x the reference period: half the weight
+    assert (w_t, w_r) == pytest.approx((o.translation_weight / 2, o.rotation_weight / 2))
+    assert prior_weights(o, 0.1, 0.8)[0] == pytest.approx(o.translation_weight / 2)
+    off = RefinementOptions(prior_reference_period_s=0.0, prior_reference_distance_m=0.0)
+    assert prior_weights(off, 100.0, 100.0) == (off.translation_weight, off.rotation_weight)
