@@ -4,9 +4,9 @@ Per scan: extrapolate the pose with the odometry increment; correct it by real-t
 scan matching against the matching (oldest active) submap — branch and bound over a window that
 grows with the odometry motion since the last scan (:func:`search_window`) — then refine it by
 least squares on the bilinearly interpolated probability grid (Eq. 13) with the odometry
-prediction as a prior whose weight falls with the time since the last scan
-(:func:`prior_weights`, by the time or the distance since the last scan); a divergence check falls back to the correlative match (refinement left
-the window) or to the prediction (correlative score below ``divergence.min_score``). Then,
+prediction as a prior whose weight falls with the time (or distance) since the last scan
+(:func:`prior_weights`); a divergence check falls back to the correlative match (refinement
+left the window) or to the prediction (correlative score below ``divergence.min_score``). Then,
 unless Cartographer's motion filter finds the scan too close to the last node, insert it into
 the two active submaps. The pose graph (:mod:`eeslam.slam.graph`) sees only the
 :class:`LocalResult` of each scan.
