@@ -26,7 +26,8 @@ real_time_csm:                  # window = rest + per-metre/per-radian part of t
   levels: 3
   translation_delta_cost_weight: 0.1   # Cartographer real-time CSM prior (tie-breaker)
   rotation_delta_cost_weight: 0.1
-  unknown_probability: 0.12     # never-observed cells when matching (= min_probability)
+  unknown_probability: 0.5      # never-observed cells when matching: neutral, so a partial
+                                # overlap is not pulled into known space (p_min: ASSUMPTIONS)
 refinement:                     # Eq. (13) least squares (Cartographer 2D weights at 10 Hz)
   occupied_space_weight: 1.0
   translation_weight: 10.0
@@ -62,6 +63,7 @@ loop_search:
   levels: 7                     # branch-and-bound depth (pyramid built once per finished submap)
   shrink_to_fit: false          # true: Cartographer's ShrinkToFit (2x faster; worse in the sim, ASSUMPTIONS)
   voxel_filter_m: 0.1           # loop-closure points (the finer set if this leaves < 100)
+  max_point_range_m: 0.0        # >0: drop loop points farther than this (fewer rotations)
   retry_after_m: 0.0            # >0: a failed submap is retried only after this much motion or a solve
 # Cartographer's global constraint search (pose_graph.lua): off (0) by default, see ASSUMPTIONS.
 global_search:

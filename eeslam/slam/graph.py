@@ -180,8 +180,12 @@ class GraphSlam:
     def _loop_points(self, node: int) -> np.ndarray:
         """Loop-closure points: a ``loop_search.voxel_filter_m`` grid, or the finer local set
         if that leaves fewer than 100."""
-        pts = voxel_filter(self.node_points[node], self.opts.loop_search.voxel_filter_m)
-        return pts if pts.shape[0] >= 100 else self.node_points[node]
+        ls = self.opts.loop_search
+        src = self.node_points[node]
+        if ls.max_point_range_m > 0:
+            src = src[np.hypot(src[:, 0], src[:, 1]) <= ls.max_point_range_m]
+        pts = voxel_filter(src, ls.voxel_filter_m)
+        return pts if pts.shape[0] >= 100 else src
 
     def _search_global(self, node: int, pts: np.ndarray, far: list[Submap]) -> int:
         """Cartographer's global constraint search (``MaybeAddGlobalConstraint``), for one
