@@ -26,8 +26,7 @@ real_time_csm:                  # window = rest + per-metre/per-radian part of t
   levels: 3
   translation_delta_cost_weight: 0.1   # Cartographer real-time CSM prior (tie-breaker)
   rotation_delta_cost_weight: 0.1
-  unknown_probability: 0.5      # never-observed cells when matching: neutral, so a partial
-                                # overlap is not pulled into known space (p_min: ASSUMPTIONS)
+  unknown_probability: 0.12     # never-observed cells in the search (= min_probability, as Cartographer)
 refinement:                     # Eq. (13) least squares (Cartographer 2D weights at 10 Hz)
   occupied_space_weight: 1.0
   translation_weight: 10.0
@@ -35,6 +34,8 @@ refinement:                     # Eq. (13) least squares (Cartographer 2D weight
   iterations: 15
   prior_reference_period_s: 0.1 # prior weights / sqrt(max(1, dt / this, d / distance below))
   prior_reference_distance_m: 0.0   # 0: the time term only
+  unknown_probability: 0.5      # never-observed cells in the refinement: neutral, so a partial
+                                # overlap is not pulled into known space (ASSUMPTIONS)
 divergence:
   max_refinement_exit_cells: 2.0   # refinement leaving the window: keep the CSM match
   max_refinement_exit_deg: 1.0

@@ -17,6 +17,8 @@ sigma_likelihood_m: 0.075
 obs_sigma_gain: 3.0           # log-weight increments divided by this (GMapping's obsSigmaGain)
 match_step_m: 0.05
 match_step_deg: 3.0
+match_step_per_m: 0.0         # >0: initial steps grow to this x odometry travel (then halved to the above)
+match_step_deg_per_m: 0.0
 match_refinements: 5
 min_match_score_fraction: 0.3 # scan match accepted when score > this x points
 resample_threshold: 0.5       # resample when N_eff < this x N

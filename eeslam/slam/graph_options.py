@@ -62,7 +62,7 @@ class RealTimeCsmOptions:
     levels: int = 3  #: branch-and-bound depth of the local search
     translation_delta_cost_weight: float = 0.1  #: Cartographer's prior (tie-breaker)
     rotation_delta_cost_weight: float = 0.1
-    unknown_probability: float = 0.5  #: never-observed cells when matching (neutral)
+    unknown_probability: float = 0.12  #: never-observed cells in the search (= p_min)
 
 
 @dataclass(frozen=True)
@@ -80,6 +80,7 @@ class RefinementOptions:
     iterations: int = 15
     prior_reference_period_s: float = 0.1  #: Cartographer's weights are for ~10 Hz scans
     prior_reference_distance_m: float = 0.0
+    unknown_probability: float = 0.5  #: never-observed cells in the refinement
 
 
 @dataclass(frozen=True)

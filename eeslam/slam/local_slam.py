@@ -120,8 +120,11 @@ class LocalSlam:
         w_t, w_r = prior_weights(ref, dt_s, math.hypot(odom_delta[0], odom_delta[1]))
         # Cartographer: translation prior at the prediction, rotation prior at the CSM result
         prior = np.array([predicted[0], predicted[1], start[2]])
+        if ref.unknown_probability != unknown:
+            prob, origin = g.window(world.min(axis=0) - margin, world.max(axis=0) + margin,
+                                    ref.unknown_probability)
         out = refine_pose(prob, origin, g.resolution_m, pts, start, prior,
-                          ref.occupied_space_weight, w_t, w_r, iters, unknown)
+                          ref.occupied_space_weight, w_t, w_r, iters, ref.unknown_probability)
         exit_m = div.max_refinement_exit_cells * g.resolution_m
         if (math.hypot(out[0] - predicted[0], out[1] - predicted[1]) > lin + exit_m
                 or abs(float(wrap_angle(out[2] - predicted[2])))

@@ -62,6 +62,8 @@ class RbpfSlam:
         obs_sigma_gain: float = 3.0,
         match_step_m: float = 0.05,
         match_step_deg: float = 3.0,
+        match_step_per_m: float = 0.0,
+        match_step_deg_per_m: float = 0.0,
         match_refinements: int = 5,
         min_match_score_fraction: float = 0.3,
         resample_threshold: float = 0.5,
@@ -88,6 +90,8 @@ class RbpfSlam:
         # by N; see docs/ASSUMPTIONS.md)
         self.temperature = float(obs_sigma_gain)
         self.step = (float(match_step_m), math.radians(match_step_deg), int(match_refinements))
+        # initial hill-climbing steps grow with the odometry travel (sparse scans; 0: fixed)
+        self.step_growth = (float(match_step_per_m), math.radians(match_step_deg_per_m))
         self.min_score_frac = float(min_match_score_fraction)
         self.resample_threshold = float(resample_threshold)
         self.update_thresholds = (float(linear_update_m), math.radians(angular_update_deg))
@@ -108,6 +112,7 @@ class RbpfSlam:
         self.parents: list[np.ndarray] = []
         self.started = False
         self.moved = np.zeros(2)
+        self.travel_m = 0.0
         self.n_resamples = 0
         self.n_processed = 0
         self.last_update_t_s = 0.0
@@ -146,6 +151,11 @@ class RbpfSlam:
         tab = self.maps.tables[k]
         kargs = self._kernel_args()
         lin, ang, nref = self.step
+        d = self.travel_m
+        grow = max(1.0, self.step_growth[0] * d / lin, self.step_growth[1] * d / ang)
+        if grow > 1.0:  # start coarser, end at the same finest step
+            extra = math.ceil(math.log2(grow))
+            lin, ang, nref = lin * 2**extra, ang * 2**extra, nref + extra
         mode, sc = hill_climb(  # type: ignore[call-arg]
             tab, self.maps.pool, pred, pts, *kargs, lin, ang, nref)
         if sc > self.min_score_frac * pts.shape[0]:
@@ -193,6 +203,7 @@ class RbpfSlam:
             self.poses = se2_compose(self.poses, np.broadcast_to(delta, self.poses.shape))
             self._record(inp.t_s)
             return
+        self.travel_m = float(self.moved[0])  # odometry travel since the last processed scan
         self.moved[:] = 0.0
         var = self._motion_var(delta)
         for k in range(self.n):

@@ -9,7 +9,13 @@ from eeslam.cli.slam_bench import build_backend
 from eeslam.datasets.carmen import read_laser_log
 from eeslam.datasets.relations import read_relations
 from eeslam.paths import shared_data_path
-from eeslam.slam.log_runner import run_on_log, score_relations, spec_for_log
+from eeslam.slam.log_runner import (
+    ape_vs_reference,
+    odometry_run,
+    run_on_log,
+    score_relations,
+    spec_for_log,
+)
 
 INTEL = shared_data_path("intel_lab")
 pytestmark = [
@@ -27,7 +33,7 @@ def _odometry_error() -> float:
     return float(relation_errors(rel, t, lg.odom_array(), 0.01).trans_error_m.mean())
 
 
-@pytest.mark.parametrize("backend, bound_m", [("graph", 0.15), ("rbpf", 0.1)])
+@pytest.mark.parametrize("backend, bound_m", [("graph", 0.07), ("rbpf", 0.1)])
 def test_intel_relations_error(backend: str, bound_m: float) -> None:
     lg = read_laser_log(INTEL / "intel_scans_odom_abs_ts.json")
     slam = build_backend(backend)
@@ -39,3 +45,16 @@ def test_intel_relations_error(backend: str, bound_m: float) -> None:
     assert out["trans_error_mean_m"] < bound_m < 0.1 * _odometry_error()
     occ = slam.occupancy()
     assert (occ.data == 100).sum() > 5000 and (occ.data == 0).sum() > 50000
+
+
+def test_intel_every_2nd_scan_graph_within_1m_ape() -> None:
+    """Every 2nd scan (≈ 6.5 s and 1.05 m apart): graph SLAM within 1 m APE of the corrected
+    poses, far better than raw odometry on the same scans (about 24 m)."""
+    lg = read_laser_log(INTEL / "intel_scans_odom_abs_ts.json")
+    ref = read_laser_log(INTEL / "intel_scans_corrected_abs_ts.json")
+    t_ref, p_ref = np.array([r.t_s for r in ref.records]), ref.odom_array()
+    run = run_on_log(build_backend("graph"), lg, spec_for_log(lg, 0.05, 35.0), every=2)
+    assert run.scans == 455
+    ape = ape_vs_reference(run, t_ref, p_ref)["ape_rmse_m"]
+    odo = ape_vs_reference(odometry_run(lg, every=2), t_ref, p_ref)["ape_rmse_m"]
+    assert ape < 1.0 < 0.1 * odo
