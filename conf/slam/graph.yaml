@@ -64,7 +64,8 @@ loop_search:
   levels: 7                     # branch-and-bound depth (pyramid built once per finished submap)
   shrink_to_fit: false          # true: Cartographer's ShrinkToFit (2x faster; worse in the sim, ASSUMPTIONS)
   voxel_filter_m: 0.1           # loop-closure points (the finer set if this leaves < 100)
-  max_point_range_m: 10.0       # >0: drop loop points farther than this (fewer rotations)
+  max_point_range_m: 5.0        # >0: drop loop points farther than this (fewer rotations)
+  refine_unknown_probability: 0.12   # never-observed cells in the loop-closure refinement
   retry_after_m: 1.0            # >0: a failed submap is retried only after this much motion or a solve
 # Cartographer's global constraint search (pose_graph.lua): off (0) by default, see ASSUMPTIONS.
 global_search:

@@ -44,28 +44,31 @@ class FixedRatioSampler:
         return False
 
 
-def _refine(sm: Submap, pts: np.ndarray, pose: np.ndarray, w_occ: float, iters: int
-            ) -> np.ndarray:
+def _refine(sm: Submap, pts: np.ndarray, pose: np.ndarray, w_occ: float, iters: int,
+            unknown: float | None = None) -> np.ndarray:
     """Occupied-space-only refinement of a branch-and-bound match (no priors, as Cartographer's
-    constraint builder uses the match itself as the Ceres start)."""
+    constraint builder uses the match itself as the Ceres start); never-observed cells score
+    ``unknown`` (``None``: the grid's ``p_min``)."""
     if iters <= 0:
         return pose
     g = sm.grid
     wxy = transform_points(pose, pts)
-    prob, origin = g.window(wxy.min(axis=0) - 0.5, wxy.max(axis=0) + 0.5)
+    prob, origin = g.window(wxy.min(axis=0) - 0.5, wxy.max(axis=0) + 0.5, unknown)
+    fill = g.p_min if unknown is None else unknown
     return np.asarray(refine_pose(prob, origin, g.resolution_m, pts, pose, pose, w_occ, 0.0, 0.0,
-                                  iters, g.p_min))
+                                  iters, fill))
 
 
 def match_local(sm: Submap, pts: np.ndarray, guess: np.ndarray, linear_window_m: float,
                 angular_window_rad: float, min_score: float, w_occ: float = 1.0,
-                iters: int = 0, shrink_to_fit: bool = True
+                iters: int = 0, shrink_to_fit: bool = True, unknown: float | None = None
                 ) -> tuple[np.ndarray, float] | None:
     """Match robot-frame points ``pts`` (n, 2) within the window around ``guess`` (3,)
     (submap grid frame); ``(pose, score)`` or ``None`` below ``min_score``. With
     ``shrink_to_fit`` only poses that keep every point inside the submap's cropped grid are
     searched (Cartographer's ``ShrinkToFit``, which its ``MatchWithSearchParameters`` applies
-    to every constraint search)."""
+    to every constraint search). ``unknown``: never-observed cells in the refinement (the
+    search scores them at ``p_min``)."""
     assert sm.pyramid is not None, "only finished submaps are matched"
     g = sm.grid
     m = branch_and_bound(sm.pyramid, sm.pad, g.origin_xy, g.resolution_m, pts, guess,
@@ -73,7 +76,7 @@ def match_local(sm: Submap, pts: np.ndarray, guess: np.ndarray, linear_window_m:
                          shrink_to_fit=shrink_to_fit)
     if m is None:
         return None
-    return _refine(sm, pts, m.pose, w_occ, iters), m.score
+    return _refine(sm, pts, m.pose, w_occ, iters, unknown), m.score
 
 
 def full_submap_window(sm: Submap) -> tuple[np.ndarray, float]:

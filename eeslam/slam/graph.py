@@ -154,7 +154,7 @@ class GraphSlam:
                 continue  # scan mostly outside the submap: matches would slide into it
             self.n_loop_searches += 1
             m = match_local(sm, pts, guess, lin_w, ang_w, ls.min_score, w_occ, iters,
-                            ls.shrink_to_fit)
+                            ls.shrink_to_fit, ls.refine_unknown_probability)
             if m is not None:
                 self._add_loop(sm, node, m[0])
                 self._failed.pop(sm.index, None)

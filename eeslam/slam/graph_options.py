@@ -125,8 +125,9 @@ class LoopSearchOptions:
     levels: int = 7  #: branch-and-bound depth (precomputed once per finished submap)
     shrink_to_fit: bool = False  #: Cartographer's ``ShrinkToFit`` (docs/ASSUMPTIONS.md)
     voxel_filter_m: float = 0.1  #: loop-closure points (the finer set if this leaves < 100)
-    max_point_range_m: float = 10.0  #: > 0: loop points farther from the robot are dropped
+    max_point_range_m: float = 5.0  #: > 0: loop points farther from the robot are dropped
     #: (the angular step, hence the rotation count, scales with the farthest point)
+    refine_unknown_probability: float = 0.12  #: never-observed cells in the refinement
     retry_after_m: float = 1.0  #: > 0: after a failed search, skip that submap until the
     #: node estimate has moved this far or the graph was solved (it cannot succeed sooner)
 
