@@ -103,3 +103,31 @@ def test_cli_skip_bad_lines_and_clock_mismatch(tmp_path: Path, capsys) -> None:
     rc = main(["--log", str(tmp_path / "missing.log"), "--relations", str(rel),
                "--backend", "graph"])
     assert rc == 2
+
+
+def test_cli_every_2nd_scan_tum_map_and_odometry_reference(tmp_path: Path, capsys) -> None:
+    from eeslam.metrics.tum import read_tum
+
+    log, rel = _write_log(tmp_path, 40)
+    tum, png = tmp_path / "est.tum", tmp_path / "map.png"
+    rc = main(["--log", str(log), "--relations", str(rel), "--backend", "graph",
+               "--reference", str(log), "--margin-m", "5", "--every", "2",
+               "--save-trajectory", str(tum), "--save-map", str(png)])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["scans"] == 20 and out["every"] == 2
+    assert out["cpu_s"] > 0 and out["scans_per_cpu_s"] > 0
+    # no relation pairs two kept scans; raw odometry on the same scans is reported beside the
+    # estimate (here the reference is the log's own odometry, so its APE is 0)
+    assert out["relations_used"] == 0 and out["trans_error_mean_m"] is None
+    assert out["odometry_ape_rmse_m"] < 1e-9 < out["ape_rmse_m"]
+    traj = read_tum(tum)  # TUM as evo reads it: t x y z qx qy qz qw
+    assert traj.shape == (20, 4)
+    assert np.allclose(traj[:, 0], 100.0 + np.arange(0, 40, 2) * 0.5)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rc = main(["--log", str(log), "--relations", str(rel), "--backend", "graph",
+               "--param", "loop_search.min_scroe=0.5"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "loop_search.min_scroe" in err
+    rc = main(["--log", str(log), "--relations", str(rel), "--backend", "graph",
+               "--every", "0"])
+    assert rc == 2 and "--every" in capsys.readouterr().err
