@@ -66,8 +66,11 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
         if hasattr(slam, k):
             out[k] = int(getattr(slam, k))
     odo = score(odometry_run(lg, max_scans, every))
-    out["reference"] = "raw odometry on the same scans"
+    gm = score(odometry_run(ref, max_scans, every))  # the dataset's GMapping-corrected poses
+    out["reference"] = ("raw odometry and the dataset's GMapping-corrected poses, on the same "
+                        "scans")
     out.update({f"odometry_{k}": odo[k] for k in ("trans_error_mean_m", "ape_rmse_m")})
+    out["corrected_poses_trans_error_mean_m"] = gm["trans_error_mean_m"]
     out["ape_ratio_vs_odometry"] = out["ape_rmse_m"] / odo["ape_rmse_m"]
     if map_png is not None:
         write_map_png(slam.occupancy(), map_png)
