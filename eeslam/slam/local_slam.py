@@ -104,7 +104,9 @@ class LocalSlam:
         margin = (lin + (2**csm.levels + 2) * g.resolution_m
                   + np.max(np.abs(pts)) * math.sin(ang))
         unknown = csm.unknown_probability
-        prob, origin = g.window(world.min(axis=0) - margin, world.max(axis=0) + margin, unknown)
+        raw, known, origin = g.window_known(world.min(axis=0) - margin,
+                                            world.max(axis=0) + margin)
+        prob = np.where(known, raw, np.float32(unknown))
         start = predicted
         if lin > 0 or ang > 0:
             pyr, pad = precompute_pyramid(prob, csm.levels, unknown)
@@ -121,8 +123,7 @@ class LocalSlam:
         # Cartographer: translation prior at the prediction, rotation prior at the CSM result
         prior = np.array([predicted[0], predicted[1], start[2]])
         if ref.unknown_probability != unknown:
-            prob, origin = g.window(world.min(axis=0) - margin, world.max(axis=0) + margin,
-                                    ref.unknown_probability)
+            prob = np.where(known, raw, np.float32(ref.unknown_probability))
         out = refine_pose(prob, origin, g.resolution_m, pts, start, prior,
                           ref.occupied_space_weight, w_t, w_r, iters, ref.unknown_probability)
         exit_m = div.max_refinement_exit_cells * g.resolution_m

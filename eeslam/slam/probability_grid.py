@@ -126,6 +126,15 @@ class ProbabilityGrid:
         """Probability (as :meth:`probability`; unknown cells ``unknown``, default ``p_min``)
         of the cells covering ``[xy_min, xy_max]`` (clipped to the grid) and the window's
         origin ``(x, y)``."""
+        p, known, origin = self.window_known(xy_min, xy_max)
+        p[~known] = np.float32(self.p_min if unknown is None else unknown)
+        return p, origin
+
+    def window_known(self, xy_min: np.ndarray, xy_max: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """As :meth:`window`, but the probability of every cell (unknown ones included, as
+        their log-odds 0 gives) plus the known mask, so that callers can fill unknown cells
+        with several values without recomputing the ``exp``."""
         ny, nx = self.log_odds.shape
         res = self.resolution_m
         c0 = int(np.clip(np.floor((xy_min[0] - self.origin_xy[0]) / res), 0, nx - 1))
@@ -134,8 +143,7 @@ class ProbabilityGrid:
         r1 = int(np.clip(np.ceil((xy_max[1] - self.origin_xy[1]) / res) + 1, r0 + 1, ny))
         lo = self.log_odds[r0:r1, c0:c1]
         p = (1.0 - 1.0 / (1.0 + np.exp(lo))).astype(np.float32)
-        p[~self.known[r0:r1, c0:c1]] = np.float32(self.p_min if unknown is None else unknown)
-        return p, self.origin_xy + np.array([c0, r0]) * res
+        return p, self.known[r0:r1, c0:c1], self.origin_xy + np.array([c0, r0]) * res
 
     def known_fraction(self, xy: np.ndarray) -> float:
         """Fraction of points ``xy`` (n, 2) (grid frame) that fall in known cells."""
