@@ -67,14 +67,14 @@ def test_loop_closure_cuts_drift_on_simulated_loop() -> None:
     rng = np.random.default_rng(2)
     world, truth, deltas, scans = make_sequence(rng, yaw_bias_rad=0.006, step_m=0.15)
     # odometry-only local SLAM, every scan a node, every finished submap within 8 m searched
-    # at every 3rd node, solved every 30 nodes and 5 after a closure: the loop-closure
-    # mechanics alone (the shipped sampling is tested on Intel and in the sim)
+    # at every 3rd node (no retry scheduling), solved every 30 nodes and 5 after a closure:
+    # the loop-closure mechanics alone (the shipped sampling is tested on Intel and in the sim)
     base = with_overrides(GraphSlamOptions(), {
         "real_time_csm.use_online_correlative_scan_matching": False,
         "refinement.iterations": 0, "submaps.scans_per_submap": 20,
         "motion_filter.max_distance_m": 0.0, "motion_filter.max_angle_deg": 0.0,
         "loop_search.every_n_nodes": 3, "loop_search.sampling_ratio": 1.0,
-        "loop_search.max_searches_per_node": 0,
+        "loop_search.max_searches_per_node": 0, "loop_search.retry_after_m": 0.0,
         "solver.optimise_every_n_nodes": 30, "solver.min_nodes_between_solves": 5,
         "loop_search.max_distance_m": 8.0, "loop_search.max_distance_range_fraction": 10.0})
     closed = GraphSlam(base)
