@@ -59,8 +59,11 @@ class GraphSlam:
     name = "graph"
 
     def __init__(self, options: GraphSlamOptions | None = None, **sections: Any) -> None:
-        if options is not None and sections:
-            options = options_from_mapping({**options_to_dict(options), **sections})
+        if options is not None and sections:  # keyword sections override key by key
+            nested = options_to_dict(options)
+            for sec, body in sections.items():
+                nested[sec] = {**nested.get(sec, {}), **dict(body)}
+            options = options_from_mapping(nested)
         self.opts = options if options is not None else options_from_mapping(sections)
         o = self.opts
         self.res = o.submaps.resolution_m

@@ -96,3 +96,11 @@ def test_prior_weights_fall_with_elapsed_time_and_distance() -> None:
     assert prior_weights(o, 0.1, 0.8)[0] == pytest.approx(o.translation_weight / 2)
     off = RefinementOptions(prior_reference_period_s=0.0, prior_reference_distance_m=0.0)
     assert prior_weights(off, 100.0, 100.0) == (off.translation_weight, off.rotation_weight)
+
+
+def test_keyword_sections_override_key_by_key() -> None:
+    base = with_overrides(GraphSlamOptions(), {"loop_search.every_n_nodes": 3})
+    slam = GraphSlam(base, loop_search={"min_score": 2.0})
+    assert slam.opts.loop_search.every_n_nodes == 3 and slam.opts.loop_search.min_score == 2.0
+    assert GraphSlam(submaps={"scans_per_submap": 10}).opts == with_overrides(
+        GraphSlamOptions(), {"submaps.scans_per_submap": 10})
