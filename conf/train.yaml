@@ -22,3 +22,15 @@ hydra:
     subdir: ${agent.name}/seed=${seed}
   job:
     chdir: false
+
+# Validation worlds of training (imported maps; never Env-1/2/3). A list of `env` nodes, so
+# generated plans (`eeslam.world` generator, `env=generated`) plug in as more entries.
+validation_worlds:
+  - {_target_: eeslam.world.load.file_world, name: tb3_world,
+     path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_world.geometry.json}
+  - {_target_: eeslam.world.load.file_world, name: tb3_house,
+     path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_house.geometry.json}
+  - {_target_: eeslam.world.load.file_world, name: tb3_dqn_stage4,
+     path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_dqn_stage4.geometry.json}
+  - {_target_: eeslam.world.load.file_world, name: houseexpo_1451,
+     path: ../shared/data/houseexpo_sample/house_expo_room_1451.json}

@@ -33,7 +33,7 @@ DEFAULT_ENV_CLASS = "eeslam.env.active_slam_env.ActiveSlamEnv"
 #: Keys dropped from every node before it is instantiated.
 META_KEYS: tuple[str, ...] = ("name", "method")
 #: Extra keys dropped from the agent node (training-only or environment-side settings).
-AGENT_EXTRA_KEYS: tuple[str, ...] = ("trainer", "train", "obs", "checkpoint_meta")
+AGENT_EXTRA_KEYS: tuple[str, ...] = ("trainer", "algorithm", "train", "obs", "checkpoint_meta")
 
 
 def node_kwargs(node: Any, drop: Iterable[str] = META_KEYS) -> dict[str, Any]:

@@ -11,6 +11,7 @@ import torch
 from baselines.d3qn.networks import D3QNModelConfig, DuelingQNet, build_qnet
 from eeslam.atomic import atomic_write_bytes
 from eeslam.errors import EeslamInputError
+from eeslam.training.safe_io import load_safe
 
 FORMAT = "eeslam-d3qn-v1"
 
@@ -23,16 +24,11 @@ def save_atomic(obj: dict[str, Any], path: str | Path) -> None:
 
 
 def read_checkpoint(path: str | Path) -> dict[str, Any]:
-    """Load a checkpoint dict (any ``torch.save`` file we wrote), or raise ``EeslamInputError``."""
+    """Load a policy dict, or raise ``EeslamInputError``; read with ``weights_only=True``
+    (:func:`eeslam.training.safe_io.load_safe`): a file holding anything but tensors and plain
+    values is refused, never executed."""
     p = Path(path)
-    if not p.is_file():
-        raise EeslamInputError(p, "checkpoint", "file does not exist")
-    try:
-        data = torch.load(p, map_location="cpu", weights_only=False)
-    except Exception as exc:  # corrupt zip, truncated pickle, not a torch file, ...
-        raise EeslamInputError(p, "checkpoint", f"not a readable torch checkpoint ({exc})") from exc
-    if not isinstance(data, dict):
-        raise EeslamInputError(p, "checkpoint", f"expected a dict, got {type(data).__name__}")
+    data = load_safe(p)
     if data.get("format") != FORMAT:
         raise EeslamInputError(p, "format", f"expected {FORMAT!r}, got {data.get('format')!r}")
     return data

@@ -93,3 +93,19 @@ class PrioritizedReplay:
         self.max_priority = float(d["max_priority"])  # type: ignore[arg-type]
         self.pos = int(d["pos"])  # type: ignore[call-overload]
         self.size = n
+
+
+def add_batch(replay: PrioritizedReplay, obs: np.ndarray, action: np.ndarray, reward: np.ndarray,
+              next_obs: np.ndarray, terminated: np.ndarray) -> None:
+    """Store ``B`` transitions at once (each with the current maximal priority); the same
+    state as ``B`` calls of :meth:`PrioritizedReplay.add` in order."""
+    b = int(np.asarray(reward).shape[0])
+    idx = (replay.pos + np.arange(b)) % replay.capacity
+    replay.obs[idx] = obs
+    replay.next_obs[idx] = next_obs
+    replay.action[idx] = action
+    replay.reward[idx] = reward
+    replay.terminated[idx] = np.asarray(terminated, dtype=np.float32)
+    replay.priority[idx] = replay.max_priority**replay.alpha
+    replay.pos = int((replay.pos + b) % replay.capacity)
+    replay.size = int(min(replay.size + b, replay.capacity))

@@ -1,43 +1,69 @@
 # DDS: dueling double DQN + prioritised replay + D-optimality reward (Placed & Castellanos 2020).
-# Evaluation loads `checkpoint`. The shipped checkpoint was trained with
-#   eeslam-train agent=d3qn_dopt env=env2 slam=graph seed=0 agent.train.export_dir=results/checkpoints/d3qn_dopt
-# (graph SLAM: the oracle's covariance is constant, which makes the D-opt reward constant).
-# Every constant and its source: docs/ASSUMPTIONS.md "Baselines".
+# Evaluation loads `checkpoint` (baselines.d3qn.policy.D3QNPolicy) with the stop rule below.
+# Trained by the shared harness (eeslam.training) with ONE command:
+#   eeslam-train agent=d3qn_dopt agent.train.ship_dir=results/checkpoints/d3qn_dopt
+# (Env-2, as the paper; oracle mapping whose pose covariance is the last scan's Fisher
+# information, D-optimality reward with eta calibrated to that D; docs/ASSUMPTIONS.md
+# "DDS as a trained baseline").
 _target_: baselines.d3qn.policy.D3QNPolicy
 name: d3qn_dopt
 method: DDS
 checkpoint: results/checkpoints/d3qn_dopt/policy.pt
 epsilon: 0.0
-trainer: baselines.d3qn.train.train
+done_threshold: ${agent.train.map_done_threshold}     # the stop rule DDS is trained with
+plateau_steps: ${agent.train.plateau_steps}
+plateau_min_gain: ${agent.train.plateau_min_gain}
+trainer: eeslam.training.run.train
+algorithm: baselines.d3qn.algorithm.build
 train:
-  total_steps: 20000               # the wall-time box below ends the shipped run first
-  wall_time_limit_s: 840.0        # time box of the shipped run (one core)
-  max_episode_steps: 1000         # the paper's episode bound C
-  start_yaw_noise_std_rad: 3.14159  # random start heading in training (our choice; eval: none)
-  buffer_size: 20000
-  batch_size: 64
-  gamma: 0.99
-  learning_rate: 5.0e-4
-  learning_starts: 500
-  train_frequency: 1
-  target_update_interval: 500     # hard target-network copy (steps)
-  epsilon_start: 1.0
-  epsilon_end: 0.05
-  epsilon_decay_steps: 8000
-  per_alpha: 0.6                  # Schaul et al. 2016 proportional variant
-  per_beta_start: 0.4
-  per_beta_steps: 20000           # beta -> 1 linearly over these steps
-  grad_clip_norm: 10.0
-  checkpoint_every_steps: 2000
+  total_env_steps: 1000000         # >= 10^6 (the paper's DDS curve spans ~4,000 episodes)
+  num_envs: 8
+  updates_per_env_step: 0.25       # update-to-data ratio (2 updates per vector step of 8)
+  learning_starts: 5000
+  checkpoint_every_steps: 100000
+  eval_every_steps: 100000
+  wall_time_s: null
+  collision_window: 100
+  max_episode_steps: 1000          # the paper's episode bound C
+  random_start_clearance_m: 0.3    # random explorable start pose and yaw every episode
+  map_done_threshold: 0.95         # stop rule: the run is done at 95 % completeness ...
+  plateau_steps: 300               # ... or when completeness rose < plateau_min_gain in 60 s
+  plateau_min_gain: 0.01
+  log_every_updates: 500
+  progress: true
   resume: true
-  export_dir: null
-  model:
-    n_scan: 36                    # 180 obs beams min-pooled to 36 sectors of 10 degrees
-    hidden: [256, 256]
-    # (v m/s, omega rad/s): forward, left, right; 0.3 m/s is clipped to the Burger's 0.22 m/s
-    actions_m_s_rad_s: [[0.3, 0.0], [0.05, 0.3], [0.05, -0.3]]
+  ship_dir: null
+  device: auto
+  validation: ${oc.select:validation_worlds,[]}  # conf/train.yaml
+  eval_max_steps: 3000
+  eval_done_threshold: 0.95
+  eval_collision_penalty: 0.5
+  slam:                            # training-only backend (evaluation: the method's, rbpf)
+    _target_: eeslam.slam.oracle.OracleSlam
+    covariance_model: scan_information
+    scan_range_std_m: 0.01
   reward:
     _target_: baselines.d3qn.reward.DOptimalityReward
-    eta: 0.01
+    eta: 6.0e-7                    # median D of that covariance over random explorable poses of
+                                   # the validation worlds (docs/ASSUMPTIONS.md)
     collision_reward: -100.0
     eig_floor: 1.0e-12
+  d3qn:
+    buffer_size: 200000
+    batch_size: 64
+    gamma: 0.99
+    learning_rate: 5.0e-4
+    target_update_interval: 2000   # gradient updates between hard target copies
+    epsilon_start: 1.0
+    epsilon_end: 0.05
+    epsilon_decay_steps: 200000
+    per_alpha: 0.6                 # Schaul et al. 2016 proportional variant
+    per_beta_start: 0.4
+    per_beta_steps: 1000000
+    grad_clip_norm: 10.0
+    fused_adam: true
+    model:
+      n_scan: 36                   # 180 obs beams min-pooled to 36 sectors of 10 degrees
+      hidden: [256, 256]
+      # (v m/s, omega rad/s): forward, left, right; 0.3 m/s is clipped to the Burger's 0.22 m/s
+      actions_m_s_rad_s: [[0.3, 0.0], [0.05, 0.3], [0.05, -0.3]]

@@ -71,6 +71,9 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         ``None`` (default): every episode starts at the world's start pose. A value: every reset
         draws the start uniformly from the explorable cells at least this far from an obstacle,
         with a uniform yaw (a training option; the noise above is then not used).
+    plateau_steps, plateau_min_gain
+        Stop rule on a completeness plateau: terminate (``"plateau"``) once completeness has
+        not risen by ``plateau_min_gain`` within ``plateau_steps`` steps (``None``: never).
     completeness_count
         ``"explorable"`` or ``"all"`` (see :func:`eeslam.world.coverage.completeness`).
     cast_grid, explorable
@@ -92,6 +95,8 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         start_pose_noise_std_m: float = 0.0,
         start_yaw_noise_std_rad: float = 0.0,
         random_start_clearance_m: float | None = None,
+        plateau_steps: int | None = None,
+        plateau_min_gain: float = 0.01,
         completeness_count: Literal["explorable", "all"] = "explorable",
         cast_grid: CastGrid | None = None,
         explorable: np.ndarray | None = None,
@@ -107,6 +112,9 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self.start_pose_noise_std_m = float(start_pose_noise_std_m)
         self.start_yaw_noise_std_rad = float(start_yaw_noise_std_rad)
         self.completeness_count = completeness_count
+        self.plateau_steps = None if plateau_steps is None else int(plateau_steps)
+        self.plateau_min_gain = float(plateau_min_gain)
+        self._plateau_ref = (0.0, 0)
         self.sim = Simulator(world, self.sim_cfg, cast_grid=cast_grid)
         self.mask = explorable if explorable is not None else explorable_mask(world)
         self._mask_size = max(int(self.mask.sum()), 1)
@@ -180,6 +188,7 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._prev_action = np.zeros(2, dtype=np.float32)
         self._last = st
         self._completeness = self._completeness_now()
+        self._plateau_ref = (self._completeness, 0)
         return self._observe(st.scan), self._info(st, {})
 
     def step(
@@ -211,14 +220,25 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._last = st
         map_done = (self.map_done_threshold is not None
                     and self._completeness >= self.map_done_threshold)
-        terminated = bool(st.collided or map_done)
+        terminated = bool(st.collided or map_done or self._on_plateau())
         truncated = (not terminated) and self._steps >= self.max_episode_steps
         info = self._info(st, terms)
         if terminated:
-            info["termination"] = "collision" if st.collided else "map_done"
+            info["termination"] = ("collision" if st.collided else
+                                   "map_done" if map_done else "plateau")
         elif truncated:
             info["termination"] = "step_limit"
         return self._observe(st.scan), float(reward), terminated, bool(truncated), info
+
+    def _on_plateau(self) -> bool:
+        """Advance the plateau reference; ``True`` when the stop rule fires."""
+        if self.plateau_steps is None:
+            return False
+        ref, since = self._plateau_ref
+        if self._completeness - ref >= self.plateau_min_gain:
+            self._plateau_ref = (self._completeness, self._steps)
+            return False
+        return self._steps - since >= self.plateau_steps
 
     def policy_input(self) -> PolicyInput:
         """What a :class:`~eeslam.policy.Policy` may look at now (after reset or a step)."""

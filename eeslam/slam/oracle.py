@@ -15,7 +15,8 @@ import numpy as np
 
 from eeslam.slam.base import SlamInput
 from eeslam.slam.mapping import LogOddsConfig, insert_scan_inplace
-from eeslam.types import GridSpec, OccupancyGrid, Pose2D
+from eeslam.slam.scan_information import scan_information_covariance
+from eeslam.types import GridSpec, OccupancyGrid, Pose2D, Scan
 
 
 @runtime_checkable
@@ -40,7 +41,12 @@ class OracleSlam:
     mapping
         Inverse sensor model and ROS thresholds (defaults of :class:`LogOddsConfig`).
     pose_std_m, yaw_std_rad
-        Standard deviations reported by :attr:`covariance` (the pose itself is exact).
+        Standard deviations reported by :attr:`covariance` (the pose itself is exact) with
+        ``covariance_model="fixed"``.
+    covariance_model
+        ``"fixed"`` (the diagonal above) or ``"scan_information"``: the covariance the last scan
+        alone gives the pose (:func:`~eeslam.slam.scan_information.scan_information_covariance`,
+        with ``scan_range_std_m``), so a D-optimality reward varies with the robot's place.
     """
 
     name = "oracle"
@@ -50,7 +56,15 @@ class OracleSlam:
         mapping: LogOddsConfig | None = None,
         pose_std_m: float = 0.01,
         yaw_std_rad: float = 0.01,
+        covariance_model: str = "fixed",
+        scan_range_std_m: float = 0.01,
     ) -> None:
+        if covariance_model not in ("fixed", "scan_information"):
+            raise ValueError(f"covariance_model must be 'fixed' or 'scan_information', got "
+                             f"{covariance_model!r}")
+        self.covariance_model = covariance_model
+        self.scan_range_std_m = float(scan_range_std_m)
+        self._last_scan: Scan | None = None
         self.mapping = mapping if mapping is not None else LogOddsConfig()
         self._cov = np.diag([pose_std_m**2, pose_std_m**2, yaw_std_rad**2]).astype(np.float64)
         self._spec = GridSpec(0.05, 0.0, 0.0, 1, 1)
@@ -96,6 +110,7 @@ class OracleSlam:
         self._known += insert_scan_inplace(
             self._logodds, self._ros, self._stamp, self._scan_id, self._count_mask, self._spec,
             self._pose, inp.scan, self.mapping)
+        self._last_scan = inp.scan
         self._traj.append((float(inp.t_s), self._pose.x_m, self._pose.y_m, self._pose.yaw_rad))
         self._occ = None
 
@@ -105,6 +120,10 @@ class OracleSlam:
 
     @property
     def covariance(self) -> np.ndarray:
+        if self.covariance_model == "scan_information" and self._last_scan is not None:
+            sc = self._last_scan
+            return scan_information_covariance(sc.ranges_m, sc.angles_rad, sc.range_max_m,
+                                               self.scan_range_std_m)
         return self._cov.copy()
 
     @property

@@ -1,0 +1,189 @@
+"""``train(cfg)``: the entry of ``eeslam-train agent=ddpg_bee …`` and ``agent=d3qn_dopt …``.
+
+1. Split ``cfg.agent.train`` into the shared knobs (:class:`~eeslam.training.knobs.TrainKnobs`),
+   the optional training-only ``slam`` / ``reward`` nodes (they replace ``cfg.slam`` /
+   ``cfg.reward`` for training and validation) and the algorithm's own node.
+2. The run folder (``cfg.run_dir``, else Hydra's ``results/train/<agent>/seed=<k>``): when it
+   holds a checkpoint, the stored ``config.yaml`` must equal the requested settings except for
+   :data:`~eeslam.training.knobs.RESUMABLE_KEYS`, else exit 2 naming the differing keys.
+3. Build the batched training envs, the validation envs and ``cfg.agent.algorithm`` (a dotted
+   path to ``build(node, knobs, envs, seed, device) -> Algorithm``), run
+   :func:`~eeslam.training.harness.train_run`, draw the curves, write ``summary.json`` and, when
+   the run is finished and ``ship_dir`` is set, copy :data:`SHIPPED` there.
+"""
+
+from __future__ import annotations
+
+import logging
+import shutil
+from pathlib import Path
+from typing import Any
+
+import torch
+from omegaconf import DictConfig, OmegaConf
+
+from eeslam.atomic import atomic_write_json, atomic_write_text
+from eeslam.errors import EeslamInputError
+from eeslam.identity import (
+    PRESENTATION_KEYS,
+    describe_diff,
+    settings_diff,
+    settings_of,
+    stored_settings,
+)
+from eeslam.training.curves import plot_training_curves
+from eeslam.training.harness import CHECKPOINT, train_run
+from eeslam.training.knobs import RESUMABLE_KEYS, TrainKnobs, knobs_from
+
+log = logging.getLogger(__name__)
+
+SHIPPED = ("policy.pt", "config.yaml", "train_log.csv", "eval_log.csv", "training_curves.png",
+           "summary.json")
+ENV_NODES = ("slam", "reward")
+
+
+def run_dir_of(cfg: DictConfig) -> Path:
+    """``cfg.run_dir`` if set, else Hydra's output dir, else ``results/train/<name>/seed=<k>``."""
+    if cfg.get("run_dir"):
+        return Path(str(cfg.run_dir))
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        return Path(HydraConfig.get().runtime.output_dir)
+    except (ImportError, ValueError):
+        return Path("results") / "train" / str(cfg.agent.name) / f"seed={int(cfg.seed)}"
+
+
+def check_resume(cfg: DictConfig, out_dir: Path, knobs: TrainKnobs) -> bool:
+    """``True`` when ``out_dir`` holds a run to resume; refuses one made with other settings
+    (or of unknown settings), and a fresh start over a folder that holds a run."""
+    if not (out_dir / CHECKPOINT).is_file():
+        return False
+    ignore = (*PRESENTATION_KEYS, *RESUMABLE_KEYS)
+    if not knobs.resume:
+        raise EeslamInputError(out_dir / CHECKPOINT, "agent.train.resume",
+                               "false, but this folder holds a run: choose another run_dir")
+    stored = stored_settings(out_dir / "config.yaml", ignore)
+    if stored is None:
+        raise EeslamInputError(out_dir / "config.yaml", "config",
+                               "missing or unreadable: cannot check the settings of the run")
+    diff = settings_diff(stored, settings_of(cfg, ignore))
+    if diff:
+        raise EeslamInputError(out_dir / "config.yaml", describe_diff(diff),
+                               "differ from the stored run; resume refused (use another run_dir)")
+    return True
+
+
+def _env_cfg(cfg: DictConfig, extra: dict[str, Any]) -> DictConfig:
+    """``cfg`` with the training-only ``slam`` / ``reward`` nodes swapped in."""
+    out = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
+    assert isinstance(out, DictConfig)
+    for key in ENV_NODES:
+        if extra.get(key) is not None:
+            out[key] = extra[key]
+    return out
+
+
+def build_envs(cfg: DictConfig, knobs: TrainKnobs) -> Any:
+    """The ``num_envs`` batched training envs of ``cfg`` with the stop rules of ``knobs``."""
+    from eeslam.env.vector import BatchActiveSlamEnv
+    from eeslam.factory import (
+        build_obs_config,
+        build_reward,
+        build_sim_config,
+        build_slam,
+        build_world,
+    )
+
+    return BatchActiveSlamEnv(
+        knobs.num_envs, build_world(cfg.env), build_sim_config(cfg), build_slam(cfg),
+        build_reward(cfg), build_obs_config(cfg), max_episode_steps=knobs.max_episode_steps,
+        map_done_threshold=knobs.map_done_threshold,
+        random_start_clearance_m=knobs.random_start_clearance_m,
+        plateau_steps=knobs.plateau_steps, plateau_min_gain=knobs.plateau_min_gain)
+
+
+def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]:
+    """One env per validation world (never Env-1/2/3: refused by name)."""
+    from eeslam.env.active_slam_env import ActiveSlamEnv
+    from eeslam.factory import (
+        build_obs_config,
+        build_reward,
+        build_sim_config,
+        build_slam,
+        build_world,
+    )
+
+    out = []
+    for i, node in enumerate(knobs.validation):
+        name = str(node.get("name", f"world{i}"))
+        if name in ("env1", "env2", "env3") or str(node.get("plan", "")) in (
+                "env1", "env2", "env3"):
+            raise EeslamInputError(None, f"agent.train.validation[{i}]",
+                                   f"{name}: Env-1/2/3 are test worlds, not validation worlds")
+        world = build_world(OmegaConf.create(node))
+        out.append((name, ActiveSlamEnv(
+            world, build_sim_config(cfg), build_slam(cfg), build_reward(cfg),
+            build_obs_config(cfg), max_episode_steps=knobs.eval_max_steps,
+            map_done_threshold=knobs.eval_done_threshold, plateau_steps=knobs.plateau_steps,
+            plateau_min_gain=knobs.plateau_min_gain)))
+    return out
+
+
+def device_of(knobs: TrainKnobs) -> torch.device:
+    """``cuda`` when asked or (``auto``) available, else ``cpu``."""
+    if knobs.device == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(knobs.device)
+
+
+def train(cfg: DictConfig) -> dict[str, Any]:
+    """Train ``cfg.agent`` with the shared harness; returns the summary dict."""
+    from hydra.utils import get_method
+
+    torch.set_num_threads(1)
+    node = OmegaConf.to_container(cfg.agent.get("train") or {}, resolve=True)
+    if not isinstance(node, dict):
+        raise EeslamInputError(None, "agent.train", "must be a mapping")
+    extra = {k: node.pop(k) for k in ENV_NODES if k in node}
+    knobs, algo_node = knobs_from({str(k): v for k, v in node.items()})
+    out_dir = run_dir_of(cfg)
+    resuming = check_resume(cfg, out_dir, knobs)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    if not resuming:
+        for stale in ("train_log.csv", "eval_log.csv", "policy_best.pt", "policy_last.pt"):
+            (out_dir / stale).unlink(missing_ok=True)
+        shutil.rmtree(out_dir / "tb", ignore_errors=True)
+    atomic_write_text(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
+    ecfg = _env_cfg(cfg, extra)
+    envs = build_envs(ecfg, knobs)
+    eval_envs = build_eval_envs(ecfg, knobs)
+    try:
+        builder = get_method(str(cfg.agent.algorithm))
+    except Exception as exc:  # noqa: BLE001 - hydra wraps import errors in several types
+        raise EeslamInputError(None, "agent.algorithm", f"cannot import: {exc}") from exc
+    algo = builder(algo_node, knobs=knobs, envs=envs, seed=int(cfg.seed),
+                   device=device_of(knobs))
+    summary = train_run(envs, algo, knobs, out_dir, int(cfg.seed), eval_envs)
+    plot_training_curves(out_dir / "train_log.csv", out_dir / "eval_log.csv",
+                         out_dir / "training_curves.png", str(cfg.agent.get("method", "agent")),
+                         knobs.collision_window)
+    summary.update(agent=str(cfg.agent.name), env=str(cfg.env.name), seed=int(cfg.seed),
+                   overrides=_overrides(), validation=[n for n, _ in eval_envs])
+    atomic_write_json(out_dir / "summary.json", summary)
+    if knobs.ship_dir and summary["finished"]:
+        dest = Path(knobs.ship_dir)
+        dest.mkdir(parents=True, exist_ok=True)
+        for name in SHIPPED:
+            shutil.copy2(out_dir / name, dest / name)
+        log.info("shipped %s to %s", ", ".join(SHIPPED), dest)
+    return summary
+
+
+def _overrides() -> list[str]:
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        return [str(o) for o in HydraConfig.get().overrides.task]
+    except (ImportError, ValueError):
+        return []
