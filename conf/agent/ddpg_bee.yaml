@@ -8,34 +8,44 @@ checkpoint: results/checkpoints/ddpg_bee/policy.pt
 explore_threshold: 0.95        # exploration phase ends at this completeness (§3.2.1's 95 %)
 exploit_done_threshold: 0.99   # exploitation phase ends the run at this completeness ...
 exploit_max_steps: 1000        # ... or after this many control steps in that phase (C = 1000)
-trainer: eeslam.agents.train.train
+trainer: eeslam.training.run.train
+algorithm: eeslam.agents.ddpg_algorithm.build
 obs:                           # the observation the network was trained on (Eq. 20)
   _target_: eeslam.env.observation.ObsConfig
   n_scan: 180
   map_crop_cells: 64
   map_crop_resolution_m: 0.1
   unknown_value: 0.5
-train:
+train:                         # shared knobs: eeslam.training.knobs.TrainKnobs
   total_env_steps: 6000000     # Table 2: T = 6e6 time steps
-  wall_time_s: null            # time box of one call (s); null: none
   num_envs: 4                  # BatchActiveSlamEnv copies stepped together
-  updates_per_step: 1          # critic updates per vector step (update-to-data 1/num_envs)
+  updates_per_env_step: 0.25   # update-to-data ratio (one critic update per vector step of 4)
   learning_starts: 2000        # env steps of uniform random actions first
-  buffer_size: 2000000         # replay capacity: the shipped 2e6-step run evicts nothing (paper:
-                               # not given; Lillicrap et al.: 10^6); ~3.5 GB when full
-  checkpoint_every_steps: 100000  # resume.pt holds the replay (~1.75 GB per 10^6 transitions)
+  checkpoint_every_steps: 100000  # exact-resume checkpoint (holds the replay, ~1.75 GB / 1e6)
+  eval_every_steps: 200000     # deterministic validation on validation_worlds (conf/train.yaml)
+  wall_time_s: null            # time box of one call (s); null: none
   collision_window: 100        # episodes per collision-rate window (Fig. 7)
-  noise_sigma: 0.15            # Table 2: OU sigma
-  noise_theta: 0.15            # Lillicrap et al.
-  noise_dt: 1.0                # OU step = one control step
-  log_every_updates: 200
-  progress: true
   max_episode_steps: 1000      # §4.1.2: an episode ends on collision or after 1000 steps (C)
-  map_done_threshold: null     # training episodes do not end on map completion
   random_start_clearance_m: 0.3  # each episode starts at a random explorable cell this far from
                                # obstacles, random yaw (ours; null: the world's start every time)
-  resume: true                 # continue from <run dir>/resume.pt when it exists
-  ship_dir: null               # copy policy.pt, config, log and curve here at the end
+  map_done_threshold: null     # training episodes do not end on map completion
+  plateau_steps: null          # no plateau stop rule in training
+  plateau_min_gain: 0.01
+  log_every_updates: 200
+  progress: true
+  resume: true                 # continue from <run dir>/checkpoint.pt when it exists
+  ship_dir: null               # copy policy.pt, config, logs and curves here at the end
+  device: auto
+  validation: ${oc.select:validation_worlds,[]}  # conf/train.yaml
+  eval_max_steps: 3000
+  eval_done_threshold: 0.95
+  eval_collision_penalty: 0.5
+  buffer_size: 2000000         # replay capacity: a 2e6-step run evicts nothing (paper: not
+                               # given; Lillicrap et al.: 10^6); ~3.5 GB when full
+  noise:                       # OU exploration noise
+    sigma: 0.15                # Table 2
+    theta: 0.15                # Lillicrap et al.
+    dt: 1.0                    # one control step
   # The shipped run DEVIATES from Table 2 (docs/ASSUMPTIONS.md, "DDPG agent and BEE reward"):
   # Lillicrap's learning-rate order, tau 0.005, no critic L2, a pre-activation penalty, and TD3's
   # clipped double-Q, delayed actor and target smoothing (Fujimoto et al. 2018). Table 2's

@@ -62,7 +62,8 @@ class ToyVecEnv:
         m = np.full((self.num_envs, 1, self.map_cells, self.map_cells), 0.5, dtype=np.float32)
         return {"scan": r, "prev_action": self.prev_action.copy(), "map": m}
 
-    def reset(self, seed: int | None = None) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    def reset(self, seed: int | list[int] | None = None
+              ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         if seed is not None:
             self.np_random = np.random.default_rng(seed)
         self._reset_rows(np.arange(self.num_envs))

@@ -16,7 +16,50 @@ reward can be trained at oracle speed with a covariance that depends on where th
 
 from __future__ import annotations
 
+import numba
 import numpy as np
+
+
+@numba.njit(cache=True)
+def _information(r: np.ndarray, a: np.ndarray, range_max_m: float, max_gap_m: float
+                 ) -> np.ndarray:
+    """Upper triangle of ``Σ J_iᵀ J_i`` over beams with a valid surface normal, (6,)."""
+    n = r.shape[0]
+    px = np.zeros(n)
+    py = np.zeros(n)
+    ok = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        if np.isfinite(r[i]) and r[i] < range_max_m:
+            ok[i] = True
+            px[i] = r[i] * np.cos(a[i])
+            py[i] = r[i] * np.sin(a[i])
+    out = np.zeros(6)
+    for i in range(n):
+        lo, hi = (i - 1) % n, (i + 1) % n
+        if not (ok[i] and ok[lo] and ok[hi]):
+            continue
+        tx, ty = px[hi] - px[lo], py[hi] - py[lo]
+        norm = np.sqrt(tx * tx + ty * ty)
+        if norm <= 1e-9 or norm > 2.0 * max_gap_m:
+            continue
+        nx, ny = -ty / norm, tx / norm
+        jt = -nx * py[i] + ny * px[i]
+        out[0] += nx * nx
+        out[1] += nx * ny
+        out[2] += nx * jt
+        out[3] += ny * ny
+        out[4] += ny * jt
+        out[5] += jt * jt
+    return out
+
+
+def _inverse_sym3(m: np.ndarray) -> np.ndarray:
+    """Inverse of a symmetric positive definite 3×3 given as its upper triangle (6,)."""
+    a, b, c, d, e, f = (float(v) for v in m)
+    c00, c01, c02 = d * f - e * e, c * e - b * f, b * e - c * d
+    c11, c12, c22 = a * f - c * c, b * c - a * e, a * d - b * b
+    det = a * c00 + b * c01 + c * c02
+    return np.array([[c00, c01, c02], [c01, c11, c12], [c02, c12, c22]]) / det
 
 
 def scan_information_covariance(
@@ -48,18 +91,10 @@ def scan_information_covariance(
     >>> bool(np.allclose(cov, np.eye(3)))
     True
     """
-    r = np.asarray(ranges_m, dtype=np.float64)
-    a = np.asarray(angles_rad, dtype=np.float64)
-    ok = np.isfinite(r) & (r < range_max_m)
-    px, py = np.where(ok, r, 0.0) * np.cos(a), np.where(ok, r, 0.0) * np.sin(a)
-    tx = np.roll(px, -1) - np.roll(px, 1)
-    ty = np.roll(py, -1) - np.roll(py, 1)
-    norm = np.hypot(tx, ty)
-    good = ok & np.roll(ok, 1) & np.roll(ok, -1) & (norm > 1e-9) & (norm <= 2.0 * max_gap_m)
-    safe = np.where(good, norm, 1.0)
-    nx, ny = -ty / safe, tx / safe
-    jac = np.stack([nx, ny, nx * (-py) + ny * px], axis=1)[good]
-    info = jac.T @ jac / range_std_m**2
-    info += np.diag([prior_std_m**-2, prior_std_m**-2, prior_yaw_std_rad**-2])
-    cov = np.linalg.inv(info)
-    return np.asarray(0.5 * (cov + cov.T), dtype=np.float64)
+    r = np.ascontiguousarray(ranges_m, dtype=np.float64)
+    a = np.ascontiguousarray(angles_rad, dtype=np.float64)
+    info = _information(r, a, float(range_max_m), float(max_gap_m)) / range_std_m**2
+    info[0] += prior_std_m**-2
+    info[3] += prior_std_m**-2
+    info[5] += prior_yaw_std_rad**-2
+    return _inverse_sym3(info)

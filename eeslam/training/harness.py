@@ -34,6 +34,7 @@ from eeslam.training.algorithm import Algorithm
 from eeslam.training.evaluate import evaluate
 from eeslam.training.knobs import TrainKnobs
 from eeslam.training.logger import RunLogger
+from eeslam.training.numerics import flushing_subnormals
 from eeslam.training.safe_io import load_safe, save_safe
 
 log = logging.getLogger(__name__)
@@ -103,8 +104,16 @@ def train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, seed
     """Train ``algo`` on ``envs`` in ``out_dir`` (resuming from its checkpoint when allowed).
 
     ``stop_at_step`` ends this call once that many env steps are done without a checkpoint
-    (an interruption, for tests). Returns a summary dict.
+    (an interruption, for tests). Subnormal floats are flushed meanwhile
+    (:func:`~eeslam.training.numerics.flushing_subnormals`). Returns a summary dict.
     """
+    with flushing_subnormals():
+        return _train_run(envs, algo, knobs, out_dir, seed, eval_envs, stop_at_step)
+
+
+def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, seed: int,
+               eval_envs: list[tuple[str, Any]] | None, stop_at_step: int | None
+               ) -> dict[str, Any]:
     out_dir.mkdir(parents=True, exist_ok=True)
     n_env = int(envs.num_envs)
     lp = _Loop(n_env)

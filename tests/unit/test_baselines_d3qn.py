@@ -9,9 +9,7 @@ from typing import Any
 import numpy as np
 import pytest
 import torch
-from omegaconf import OmegaConf
 
-import baselines.d3qn.train as d3qn_train
 from baselines.d3qn.checkpoint import FORMAT, load_qnet, save_atomic
 from baselines.d3qn.networks import (
     D3QNModelConfig,
@@ -122,33 +120,3 @@ class _StubEnv:
         if collided:
             info["termination"] = "collision"
         return self._obs(), (-100.0 if collided else 0.1), collided, self.n >= 25, info
-
-
-def _cfg(tmp_path: Path, total: int) -> Any:
-    return OmegaConf.create({
-        "seed": 3, "run_dir": str(tmp_path),
-        "agent": {"train": {"total_steps": total, "learning_starts": 20, "batch_size": 8,
-                            "buffer_size": 500, "epsilon_decay_steps": 100,
-                            "target_update_interval": 20, "checkpoint_every_steps": 50,
-                            "max_episode_steps": 25, "per_beta_steps": 200,
-                            "model": {"hidden": [16]}}}})
-
-
-def test_training_is_deterministic_and_resumes_exactly(tmp_path: Path,
-                                                        monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(d3qn_train, "_build_env", lambda cfg, tc: _StubEnv())
-    a, b = tmp_path / "a", tmp_path / "b"
-    out_a = d3qn_train.train(_cfg(a, 200))
-    assert out_a["steps"] == 200 and (a / "train_log.csv").is_file() and (a / "tb").is_dir()
-    d3qn_train.train(_cfg(b, 100))
-    out_b = d3qn_train.train(_cfg(b, 200))  # resumes from b/checkpoint_last.pt at step 100
-    assert out_b["steps"] == 200
-    wa = torch.load(a / "policy.pt", weights_only=False)["q_net"]
-    wb = torch.load(b / "policy.pt", weights_only=False)["q_net"]
-    for k in wa:
-        torch.testing.assert_close(wa[k], wb[k])
-    rows_a = [r.split(",")[:7] for r in (a / "train_log.csv").read_text().splitlines()]
-    rows_b = [r.split(",")[:7] for r in (b / "train_log.csv").read_text().splitlines()]
-    assert rows_a == rows_b
-    pol = D3QNPolicy(str(a / "policy.pt"))
-    assert pol.model_cfg.hidden == (16,)

@@ -12,7 +12,7 @@ from hydra import compose, initialize_config_dir
 from eeslam.agents.ddpg import TABLE2, Ddpg, DdpgConfig
 from eeslam.agents.networks import Actor, NetConfig
 from eeslam.agents.replay import ReplayBuffer
-from eeslam.agents.train import configs_of, table2_deviations
+from eeslam.agents.ddpg_algorithm import ALGO_KEYS, ddpg_config_of, table2_deviations
 from eeslam.errors import EeslamInputError
 
 torch.set_num_threads(1)
@@ -26,6 +26,15 @@ def _cfg(*overrides: str):
         return compose("train", overrides=list(overrides))
 
 
+def configs_of(cfg):  # type: ignore[no-untyped-def]
+    """The DDPG config and algorithm node the harness gives ``ddpg_algorithm.build``."""
+    from omegaconf import OmegaConf
+
+    node = OmegaConf.to_container(cfg.agent.train, resolve=True)
+    algo = {k: v for k, v in node.items() if k in ALGO_KEYS}
+    return ddpg_config_of(algo), None, algo
+
+
 def test_shipped_ddpg_deviates_and_table2_preset_restores_the_paper() -> None:
     shipped, _, _ = configs_of(_cfg())
     assert (shipped.tau, shipped.actor_lr, shipped.critic_lr, shipped.critic_l2) == (
@@ -33,7 +42,7 @@ def test_shipped_ddpg_deviates_and_table2_preset_restores_the_paper() -> None:
     paper, _, outer = configs_of(_cfg("agent.train.preset=table2"))
     assert (paper.tau, paper.actor_lr, paper.critic_lr, paper.critic_l2) == (1e-3, 1e-3, 1e-4, 1e-2)
     assert paper.actor_preact_l2 == 0.0 and paper.batch_size == 64
-    assert outer["ddpg"]["tau"] == TABLE2["tau"]
+    assert outer["preset"] == "table2" and TABLE2["tau"] == paper.tau
     assert table2_deviations(paper) == {}
     assert table2_deviations(shipped)["tau"] == {"used": 0.005, "table2": 0.001}
     assert set(table2_deviations(shipped)) == {"actor_lr", "critic_lr", "critic_l2", "tau",
