@@ -83,17 +83,17 @@ class DdpgAlgorithm:
         self.noise = OUNoise((n_env, 2), self.rngs["noise"], noise_sigma, noise_theta,
                              dt=noise_dt)
         self.lo, self.hi = np.array(ACTION_LOW, np.float32), np.array(ACTION_HIGH, np.float32)
-        self._cache: tuple[int, dict[str, np.ndarray]] | None = None
+        self._cache: tuple[dict[str, np.ndarray], dict[str, np.ndarray]] | None = None
 
     @property
     def n_updates(self) -> int:
         return self.agent.n_updates
 
     def _pre(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        if self._cache is not None and self._cache[0] == id(obs):
+        if self._cache is not None and self._cache[0] is obs:   # the batch act() just saw
             return self._cache[1]
         p = preprocess_obs(obs, self.cfg.net.map_pool)
-        self._cache = (id(obs), p)
+        self._cache = (obs, p)
         return p
 
     def act(self, obs: dict[str, np.ndarray], explore: bool, global_step: int) -> np.ndarray:

@@ -27,7 +27,7 @@ def to_safe(obj: Any) -> Any:
     if isinstance(obj, np.generic):
         return obj.item()
     if isinstance(obj, dict):
-        return {str(k): to_safe(v) for k, v in obj.items()}
+        return {k: to_safe(v) for k, v in obj.items()}   # int keys (optimizer state) kept
     if isinstance(obj, list | tuple):
         return [to_safe(v) for v in obj]
     return obj
