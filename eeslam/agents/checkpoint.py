@@ -4,8 +4,8 @@
   layout it was trained on, written with :func:`save_policy`; :func:`load_policy` validates every
   field and raises :class:`~eeslam.errors.EeslamInputError` naming the file and the field.
   Loaded with ``torch.load(weights_only=True)``: tensors and plain Python values only.
-* ``resume.pt`` (training run folder, not shipped): everything needed to continue an interrupted
-  run bit for bit (networks, optimizers, replay memory, RNG states, noise, environments).
+* Resuming a run is the shared harness's (``checkpoint.pt``, :mod:`eeslam.training.safe_io`:
+  tensors and plain values only, loaded with ``weights_only=True``).
 """
 
 from __future__ import annotations
@@ -77,21 +77,3 @@ def load_policy(path: str | Path) -> tuple[Actor, DdpgConfig, dict[str, Any]]:
     actor.eval()
     meta = blob.get("meta", {})
     return actor, cfg, dict(meta) if isinstance(meta, dict) else {}
-
-
-def save_resume(path: Path, state: dict[str, Any]) -> None:
-    """Write the full training state (trusted, our own file: pickled objects allowed)."""
-    atomic_torch_save(state, path)
-
-
-def load_resume(path: Path) -> dict[str, Any]:
-    """Read :func:`save_resume`'s file (``EeslamInputError`` when it is corrupt)."""
-    try:
-        # mmap: tensors (the replay memory) are paged in from the file, not read into a copy
-        state = torch.load(path, map_location="cpu", weights_only=False, mmap=True)
-    except Exception as exc:  # noqa: BLE001
-        raise EeslamInputError(path, "resume",
-                               f"not a readable training checkpoint ({exc})") from exc
-    if not isinstance(state, dict) or "global_step" not in state:
-        raise EeslamInputError(path, "global_step", "missing: not a training checkpoint")
-    return state

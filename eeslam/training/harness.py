@@ -196,6 +196,7 @@ def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, see
             "stopped_by_time_box": stopped, "wall_s": round(wall, 3),
             "env_steps_per_s": (lp.global_step - step0) / max(wall, 1e-9),
             "best_score": lp.best_score, "best_step": lp.best_step, "last_losses": losses,
+            "updates": int(getattr(algo, "n_updates", 0)),
             "out_dir": str(out_dir)}
 
 

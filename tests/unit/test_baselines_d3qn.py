@@ -4,7 +4,6 @@ and a tiny deterministic training run with resume (on a stub env)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -89,34 +88,3 @@ def test_checkpoint_errors_name_file_and_field(tmp_path: Path) -> None:
     assert e.value.field == "format"
     with pytest.raises(EeslamInputError):
         load_qnet(tmp_path / "missing.pt")
-
-
-class _StubEnv:
-    """Corridor of 40 cells: action 0 moves forward (reward from the D-opt plug-in is replaced by
-    +0.1 per step), the end of the corridor is a collision (-100); 25-step truncation."""
-
-    class _Sim:
-        v_max_m_s = 0.22
-        w_max_rad_s = 2.84
-
-    sim_cfg = _Sim()
-
-    def reset(self, seed: int) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-        self.rng = np.random.default_rng(seed)
-        self.x, self.n = 0, 0
-        return self._obs(), {}
-
-    def _obs(self) -> dict[str, np.ndarray]:
-        s = np.full(180, 1.0 - self.x / 40.0, dtype=np.float32)
-        return {"scan": s + 0.01 * self.rng.random(180).astype(np.float32)}
-
-    def step(
-        self, a: np.ndarray
-    ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
-        self.n += 1
-        self.x += 1 if a[0] > 0.5 else 0
-        collided = self.x >= 20
-        info = {"collided": collided, "completeness": self.x / 20.0, "reward_terms": {"d_opt": 0.1}}
-        if collided:
-            info["termination"] = "collision"
-        return self._obs(), (-100.0 if collided else 0.1), collided, self.n >= 25, info

@@ -13,10 +13,9 @@ def test_bench_train_writes_json(tmp_path: Path) -> None:
     from eeslam.bench.train import run
 
     out = tmp_path / "train.json"
-    r = run(out=out, n_updates=10, env_seconds=0.5, train_env_steps=200)
-    on_disk = json.loads(out.read_text())
-    assert on_disk == r
-    for key in ("env_steps_per_s", "updates_per_s", "train_steps_per_s",
-                "train_steps_per_s_shipped", "ratio_vs_reference"):
-        assert r[key] > 0, key
-    assert r["train_updates"] > 0
+    r = run(out=out, env_steps=400, reference_env_steps=300, env_seconds=0.5)
+    assert json.loads(out.read_text()) == json.loads(json.dumps(r))
+    for agent in ("ddpg_bee", "d3qn_dopt"):
+        for key in ("train_steps_per_s", "reference_steps_per_s", "env_only_steps_per_s",
+                    "speedup_vs_reference"):
+            assert r[agent][key] > 0, (agent, key)

@@ -91,11 +91,10 @@ def test_train_cli_runs_through_compose(tmp_path: Path) -> None:
             "agent.train.ddpg.net.hidden=32", f"agent.train.ship_dir={tmp_path / 'ship'}",
         ])
     summary = run(cfg)
-    # updates start once the replay holds a batch (64): env steps 64, 66, ..., 100, one per
-    # vector step (agent.train.updates_per_step = 1)
-    assert summary["global_step"] == 100 and summary["updates"] == 19
-    for name in ("policy.pt", "config.yaml", "train_log.csv", "collision_rate.png",
-                 "summary.json"):
+    # updates from env step 20 on at 0.25 per env step: 41 vector steps of 2 -> 20 updates
+    assert summary["global_step"] == 100 and summary["updates"] == 20
+    for name in ("policy.pt", "config.yaml", "train_log.csv", "training_curves.png",
+                 "summary.json", "eval_log.csv"):
         assert (tmp_path / "ship" / name).is_file(), name
     policy = DdpgPolicy(checkpoint=str(tmp_path / "ship" / "policy.pt"))
     assert policy.cfg.net.hidden == 32
