@@ -33,6 +33,7 @@ train:
   progress: true
   resume: true
   ship_dir: null
+  collector: inline             # inline | worker (envs stepped in a forked process beside the learner)
   device: auto
   validation: ${oc.select:validation_worlds,[]}  # conf/train.yaml
   eval_max_steps: 3000

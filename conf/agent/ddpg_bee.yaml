@@ -35,6 +35,7 @@ train:                         # shared knobs: eeslam.training.knobs.TrainKnobs
   progress: true
   resume: true                 # continue from <run dir>/checkpoint.pt when it exists
   ship_dir: null               # copy policy.pt, config, logs and curves here at the end
+  collector: inline             # inline | worker (envs stepped in a forked process beside the learner)
   device: auto
   validation: ${oc.select:validation_worlds,[]}  # conf/train.yaml
   eval_max_steps: 3000

@@ -144,8 +144,10 @@ def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, see
     ev = knobs.eval_every_steps if eval_envs else 0
     next_eval = (lp.global_step // ev + 1) * ev if ev else math.inf
     lp.t0 = t0 = time.perf_counter()
-    step0, losses = lp.global_step, {}
+    step0 = lp.global_step
+    losses: dict[str, float] = {}
     stopped = False
+    overlap = hasattr(envs, "step_async")
     while lp.global_step < end:
         if knobs.wall_time_s is not None and time.perf_counter() - t0 >= knobs.wall_time_s:
             stopped = True
@@ -154,7 +156,13 @@ def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, see
             actions = algo.warmup_act(n_env)
         else:
             actions = algo.act(obs, True, lp.global_step)
-        next_obs, rewards, term, trunc, infos = envs.step(actions)
+        if overlap:        # the worker steps the envs while the learner updates
+            envs.step_async(actions)
+            if lp.global_step > 0:
+                losses = _updates(algo, knobs, lp, logger, lp.global_step + n_env, n_env) or losses
+            next_obs, rewards, term, trunc, infos = envs.step_wait()
+        else:
+            next_obs, rewards, term, trunc, infos = envs.step(actions)
         term, trunc = np.asarray(term, bool), np.asarray(trunc, bool)
         done = term | trunc
         algo.observe(obs, _real_next(next_obs, infos, done) if done.any() else next_obs,
@@ -169,13 +177,8 @@ def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, see
                            termination, collided, comp, wall)
         lp.ep_return[done], lp.ep_len[done] = 0.0, 0
         obs = next_obs
-        if lp.global_step >= knobs.learning_starts:
-            lp.credit += n_env * knobs.updates_per_env_step
-            while lp.credit >= 1.0:
-                lp.credit -= 1.0
-                losses = algo.update(lp.global_step)
-                if getattr(algo, "n_updates", 1) % knobs.log_every_updates == 0:
-                    logger.scalars(losses, lp.global_step)
+        if not overlap:
+            losses = _updates(algo, knobs, lp, logger, lp.global_step, n_env) or losses
         logger.bar.update(n_env)
         if lp.global_step >= next_eval:
             next_eval += ev
@@ -198,6 +201,21 @@ def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, see
             "best_score": lp.best_score, "best_step": lp.best_step, "last_losses": losses,
             "updates": int(getattr(algo, "n_updates", 0)),
             "out_dir": str(out_dir)}
+
+
+def _updates(algo: Algorithm, knobs: TrainKnobs, lp: _Loop, logger: RunLogger, global_step: int,
+             n_env: int) -> dict[str, float]:
+    """The gradient updates this vector step earns (``updates_per_env_step`` credit)."""
+    losses: dict[str, float] = {}
+    if global_step < knobs.learning_starts:
+        return losses
+    lp.credit += n_env * knobs.updates_per_env_step
+    while lp.credit >= 1.0:
+        lp.credit -= 1.0
+        losses = algo.update(global_step)
+        if getattr(algo, "n_updates", 1) % knobs.log_every_updates == 0:
+            logger.scalars(losses, global_step)
+    return losses
 
 
 def _validate(algo: Algorithm, eval_envs: list[tuple[str, Any]], knobs: TrainKnobs,

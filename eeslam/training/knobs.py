@@ -54,6 +54,9 @@ class TrainKnobs:
     """continue from the run folder's checkpoint when one exists"""
     ship_dir: str | None = None
     """copy the chosen policy, config, logs and curves here at the end"""
+    collector: str = "inline"
+    """inline: the learner's process steps the envs; worker: a forked process steps them while
+    the learner updates (both cores; a different, also deterministic, run)"""
     device: str = "auto"
     """torch device of the learner: auto (CUDA when available), cpu or cuda"""
     validation: list[dict[str, Any]] = field(default_factory=list)
@@ -78,6 +81,8 @@ def knobs_from(node: dict[str, Any]) -> tuple[TrainKnobs, dict[str, Any]]:
     if knobs.num_envs < 1 or knobs.total_env_steps < 0 or knobs.checkpoint_every_steps < 1:
         raise EeslamInputError(None, "agent.train", "num_envs and checkpoint_every_steps must "
                                "be >= 1 and total_env_steps >= 0")
+    if knobs.collector not in ("inline", "worker"):
+        raise EeslamInputError(None, "agent.train.collector", "must be 'inline' or 'worker'")
     if knobs.updates_per_env_step < 0:
         raise EeslamInputError(None, "agent.train.updates_per_env_step", "must be >= 0")
     return knobs, rest

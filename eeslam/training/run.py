@@ -157,6 +157,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     atomic_write_text(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
     ecfg = _env_cfg(cfg, extra)
     envs = build_envs(ecfg, knobs)
+    if knobs.collector == "worker":
+        from eeslam.training.collector import WorkerEnvs
+
+        envs = WorkerEnvs(envs)
     eval_envs = build_eval_envs(ecfg, knobs)
     try:
         builder = get_method(str(cfg.agent.algorithm))
@@ -164,7 +168,10 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         raise EeslamInputError(None, "agent.algorithm", f"cannot import: {exc}") from exc
     algo = builder(algo_node, knobs=knobs, envs=envs, seed=int(cfg.seed),
                    device=device_of(knobs))
-    summary = train_run(envs, algo, knobs, out_dir, int(cfg.seed), eval_envs)
+    try:
+        summary = train_run(envs, algo, knobs, out_dir, int(cfg.seed), eval_envs)
+    finally:
+        envs.close()
     plot_training_curves(out_dir / "train_log.csv", out_dir / "eval_log.csv",
                          out_dir / "training_curves.png", str(cfg.agent.get("method", "agent")),
                          knobs.collision_window)

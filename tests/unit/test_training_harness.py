@@ -202,3 +202,21 @@ def test_flushing_subnormals_restores_the_setting() -> None:
     with flushing_subnormals():
         assert subnormals_flushed()
     assert subnormals_flushed() == before
+
+
+def test_worker_collector_is_deterministic_and_resumes_exactly(tmp_path: Path) -> None:
+    from eeslam.training.collector import WorkerEnvs
+
+    knobs = _knobs(collector="worker")
+    runs = []
+    for name, stop in (("a", None), ("b", 130)):
+        envs = WorkerEnvs(ToyVecEnv(2, room_m=3.0))
+        train_run(envs, _ddpg(), knobs, tmp_path / name, seed=1, stop_at_step=stop)
+        envs.close()
+        if stop is not None:
+            envs = WorkerEnvs(ToyVecEnv(2, room_m=3.0))
+            train_run(envs, _ddpg(), knobs, tmp_path / name, seed=1)
+            envs.close()
+        runs.append(_log(tmp_path / name))
+    pd.testing.assert_frame_equal(runs[0], runs[1])
+    assert len(runs[0]) > 5
