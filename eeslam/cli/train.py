@@ -7,10 +7,13 @@ Examples
     resume after an interruption;
 ``eeslam-train agent=ddpg_bee env=env2 agent.train.total_env_steps=2000000 \
 agent.train.ship_dir=results/checkpoints/ddpg_bee``
-    the shipped run (2·10⁶ env steps, ≈ 1.7 h on one core), its outputs copied to the shipped
-    checkpoint folder (``agent.train.wall_time_s`` adds a time box, not reproducible);
-``eeslam-train agent=d3qn_dopt``
-    the DDS baseline.
+    a run of 2·10⁶ env steps, its outputs copied to the shipped checkpoint folder when it
+    finishes (``agent.train.wall_time_s`` adds a time box per call; the run resumes exactly);
+``eeslam-train agent=d3qn_dopt agent.train.ship_dir=results/checkpoints/d3qn_dopt``
+    the DDS baseline as shipped (Env-2, 10⁶ env steps).
+
+Both agents run on the one harness (:mod:`eeslam.training`); resuming a folder with other
+settings than its ``config.yaml`` (except ``eeslam.training.knobs.RESUMABLE_KEYS``) is refused.
 
 Bad input ends the command with exit code 2 and a one-line message.
 """

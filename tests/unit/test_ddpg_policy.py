@@ -84,12 +84,13 @@ def test_train_cli_runs_through_compose(tmp_path: Path) -> None:
     from eeslam.cli.train import run
 
     with initialize_config_dir(config_dir=str(REPO_ROOT / "conf"), version_base="1.3"):
-        cfg = compose("train", overrides=[
+        overrides = [
             "env=env1", f"run_dir={tmp_path / 'run'}", "agent.train.num_envs=2",
             "agent.train.total_env_steps=100", "agent.train.learning_starts=20",
             "agent.train.progress=false", "agent.train.buffer_size=1000",
             "agent.train.ddpg.net.hidden=32", f"agent.train.ship_dir={tmp_path / 'ship'}",
-        ])
+        ]
+        cfg = compose("train", overrides=overrides)
     summary = run(cfg)
     # updates from env step 20 on at 0.25 per env step: 41 vector steps of 2 -> 20 updates
     assert summary["global_step"] == 100 and summary["updates"] == 20
@@ -98,3 +99,10 @@ def test_train_cli_runs_through_compose(tmp_path: Path) -> None:
         assert (tmp_path / "ship" / name).is_file(), name
     policy = DdpgPolicy(checkpoint=str(tmp_path / "ship" / "policy.pt"))
     assert policy.cfg.net.hidden == 32
+    # the same folder with another learning rate or world is refused, naming the keys
+    for change, key in (("agent.train.ddpg.actor_lr=0.5", "actor_lr"), ("env=env2", "env.")):
+        with initialize_config_dir(config_dir=str(REPO_ROOT / "conf"), version_base="1.3"):
+            other = compose("train", overrides=[o for o in overrides if not o.startswith(
+                change.split("=")[0] + "=")] + [change])
+        with pytest.raises(EeslamInputError, match=f"{key}.*resume refused"):
+            run(other)
