@@ -267,24 +267,15 @@ def collision_rate_curve(log_csv: Path, window: int = 100) -> tuple[np.ndarray, 
 
 
 def figure_collision_rate(logs: dict[str, Path], out_dir: Path) -> Path | None:
-    """Fig. 7: collision rate over training episodes, one line per available log."""
-    import matplotlib.pyplot as plt
+    """Fig. 7: collision rate over training episodes (100-episode window and cumulative) above
+    completeness per episode, one line per available log — drawn by the training harness's
+    :func:`eeslam.training.curves.plot_fig7`, so the shipped curves and the report's agree."""
+    from eeslam.training.curves import plot_fig7
 
     present = {k: p for k, p in logs.items() if p.is_file()}
     if not present:
         return None
-    fig, ax = plt.subplots(figsize=(6, 3.6))
-    colours = {"DDS": "tab:red", "Ours": "tab:blue"}
-    for label, path in present.items():
-        x, rate = collision_rate_curve(path)
-        ax.plot(x, rate, color=colours.get(label), lw=1.0, label=label)
-    ax.axhline(0.2, color="gray", ls=":", lw=0.8, label="0.2")
-    ax.set_xlabel("training episode")
-    ax.set_ylabel("collision rate")
-    ax.set_ylim(-0.02, 1.05)
-    ax.legend()
-    ax.set_title("Collision rate during training, 100-episode window (cf. paper Fig. 7)")
-    return _save(fig, out_dir / "fig7_collision_rate.png")
+    return plot_fig7(present, out_dir / "fig7_collision_rate.png")
 
 
 def default_training_logs(checkpoints_dir: Path) -> dict[str, Path]:

@@ -1,7 +1,7 @@
 """DDS — the trained dueling double DQN acting greedily (Placed & Castellanos 2020).
 
 State and actions are those of :mod:`baselines.d3qn.networks`; the network is read from the
-checkpoint written by :func:`baselines.d3qn.train.train`.
+checkpoint written by the shared harness (:mod:`baselines.d3qn.algorithm`, ``eeslam-train agent=d3qn_dopt``).
 """
 
 from __future__ import annotations

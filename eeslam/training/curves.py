@@ -19,7 +19,12 @@ def episodes(train_csv: Path, window: int = 100) -> pd.DataFrame:
     """The finished episodes of a ``train_log.csv`` (cut ones dropped), with the window columns
     recomputed (logs of the earlier DDPG trainer lack ``completeness_window``)."""
     df = pd.read_csv(train_csv)
-    df = df[df["termination"] != "cut"].reset_index(drop=True)
+    if "termination" in df:
+        df = df[df["termination"] != "cut"].reset_index(drop=True)
+    for col in ("collided", "completeness"):
+        if col not in df:
+            df[col] = float("nan")
+    df["collided"] = df["collided"].astype(str).str.lower().isin(("true", "1", "1.0"))
     roll = df[["collided", "completeness"]].astype(float).rolling(window, min_periods=1).mean()
     df["collision_rate_window"] = roll["collided"]
     df["completeness_window"] = roll["completeness"]
