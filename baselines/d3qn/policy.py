@@ -1,7 +1,8 @@
 """DDS — the trained dueling double DQN acting greedily (Placed & Castellanos 2020).
 
 State and actions are those of :mod:`baselines.d3qn.networks`; the network is read from the
-checkpoint written by the shared harness (:mod:`baselines.d3qn.algorithm`, ``eeslam-train agent=d3qn_dopt``).
+checkpoint written by the shared harness (:mod:`baselines.d3qn.algorithm`,
+``eeslam-train agent=d3qn_dopt``).
 """
 
 from __future__ import annotations

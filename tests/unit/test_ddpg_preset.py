@@ -10,9 +10,9 @@ import torch
 from hydra import compose, initialize_config_dir
 
 from eeslam.agents.ddpg import TABLE2, Ddpg, DdpgConfig
+from eeslam.agents.ddpg_algorithm import ALGO_KEYS, ddpg_config_of, table2_deviations
 from eeslam.agents.networks import Actor, NetConfig
 from eeslam.agents.replay import ReplayBuffer
-from eeslam.agents.ddpg_algorithm import ALGO_KEYS, ddpg_config_of, table2_deviations
 from eeslam.errors import EeslamInputError
 
 torch.set_num_threads(1)

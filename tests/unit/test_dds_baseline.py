@@ -64,11 +64,13 @@ def test_env_stops_on_a_completeness_plateau() -> None:
     env = ActiveSlamEnv(box_room_world(3.0, 2.5), plateau_steps=20, plateau_min_gain=0.01,
                         max_episode_steps=500)
     env.reset(seed=0)
-    for k in range(1, 100):
+    steps = 0
+    while steps < 100:
         _, _, term, trunc, info = env.step(np.zeros(2, np.float32))   # standing still
+        steps += 1
         if term or trunc:
             break
-    assert term and info["termination"] == "plateau" and 20 <= k < 60
+    assert term and info["termination"] == "plateau" and 20 <= steps < 60
 
 
 def test_policy_stop_rule_matches_the_training_env(tmp_path: Path) -> None:
