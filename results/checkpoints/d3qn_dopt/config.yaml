@@ -24,100 +24,111 @@ sim:
   collision_rule: footprint
   collision_min_range_m: 0.12
 slam:
-  _target_: eeslam.slam.graph.GraphSlam
-  resolution_m: 0.05
-  max_range_m: 30.0
-  missing_ray_length_m: 5.0
-  scans_per_submap: 20
-  voxel_filter_m: 0.05
-  hit_probability: 0.55
-  miss_probability: 0.49
-  min_probability: 0.12
-  max_probability: 0.97
-  csm_linear_window_m: 0.15
-  csm_angular_window_deg: 10.0
-  csm_levels: 3
-  refine_occupied_weight: 1.0
-  refine_translation_weight: 2.0
-  refine_rotation_weight: 2.0
-  refine_iterations: 15
-  loop_search_every_n_nodes: 3
-  loop_max_distance_m: 10.0
-  loop_linear_window_m: 5.0
-  loop_angular_window_deg: 30.0
-  loop_min_score: 0.55
-  loop_levels: 7
-  optimise_every_n_nodes: 30
-  min_nodes_between_solves: 5
-  local_sigmas:
-  - 0.02
-  - 0.02
-  - 0.01
-  loop_sigmas:
-  - 0.05
-  - 0.05
-  - 0.02
-  robust_loss: huber
-  robust_k: 1.345
-  occupied_threshold: 0.52
-  free_threshold: 0.5
+  _target_: eeslam.slam.oracle.OracleSlam
+  mapping:
+    _target_: eeslam.slam.mapping.LogOddsConfig
+    p_hit: 0.7
+    p_miss: 0.4
+    logodds_min: -4.0
+    logodds_max: 4.0
+    occupied_thresh: 0.65
+    free_thresh: 0.196
+    insert_no_return: true
+    no_return_range_m: null
+  pose_std_m: 0.01
+  yaw_std_rad: 0.01
 agent:
   _target_: baselines.d3qn.policy.D3QNPolicy
   name: d3qn_dopt
   method: DDS
   checkpoint: results/checkpoints/d3qn_dopt/policy.pt
   epsilon: 0.0
-  trainer: baselines.d3qn.train.train
+  done_threshold: 0.95
+  plateau_steps: 300
+  plateau_min_gain: 0.01
+  trainer: eeslam.training.run.train
+  algorithm: baselines.d3qn.algorithm.build
   train:
-    total_steps: 20000
-    wall_time_limit_s: 840.0
+    total_env_steps: 1000000
+    num_envs: 8
+    updates_per_env_step: 0.25
+    learning_starts: 5000
+    checkpoint_every_steps: 100000
+    eval_every_steps: 100000
+    wall_time_s: null
+    collision_window: 100
     max_episode_steps: 1000
-    start_yaw_noise_std_rad: 3.14159
-    buffer_size: 20000
-    batch_size: 64
-    gamma: 0.99
-    learning_rate: 0.0005
-    learning_starts: 500
-    train_frequency: 1
-    target_update_interval: 500
-    epsilon_start: 1.0
-    epsilon_end: 0.05
-    epsilon_decay_steps: 8000
-    per_alpha: 0.6
-    per_beta_start: 0.4
-    per_beta_steps: 20000
-    grad_clip_norm: 10.0
-    checkpoint_every_steps: 2000
+    random_start_clearance_m: 0.3
+    map_done_threshold: 0.95
+    plateau_steps: 300
+    plateau_min_gain: 0.01
+    log_every_updates: 500
+    progress: false
     resume: true
-    export_dir: results/checkpoints/d3qn_dopt
-    model:
-      n_scan: 36
-      hidden:
-      - 256
-      - 256
-      actions_m_s_rad_s:
-      - - 0.3
-        - 0.0
-      - - 0.05
-        - 0.3
-      - - 0.05
-        - -0.3
+    ship_dir: results/checkpoints/d3qn_dopt
+    device: auto
+    validation:
+    - _target_: eeslam.world.load.file_world
+      name: tb3_world
+      path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_world.geometry.json
+    - _target_: eeslam.world.load.file_world
+      name: tb3_house
+      path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_house.geometry.json
+    - _target_: eeslam.world.load.file_world
+      name: tb3_dqn_stage4
+      path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_dqn_stage4.geometry.json
+    - _target_: eeslam.world.load.file_world
+      name: houseexpo_1451
+      path: ../shared/data/houseexpo_sample/house_expo_room_1451.json
+    eval_max_steps: 3000
+    eval_done_threshold: 0.95
+    eval_collision_penalty: 0.5
+    slam:
+      _target_: eeslam.slam.oracle.OracleSlam
+      covariance_model: scan_information
+      scan_range_std_m: 0.01
     reward:
       _target_: baselines.d3qn.reward.DOptimalityReward
-      eta: 0.01
+      eta: 6.0e-07
       collision_reward: -100.0
       eig_floor: 1.0e-12
+    d3qn:
+      buffer_size: 200000
+      batch_size: 64
+      gamma: 0.99
+      learning_rate: 0.0005
+      target_update_interval: 2000
+      epsilon_start: 1.0
+      epsilon_end: 0.05
+      epsilon_decay_steps: 200000
+      per_alpha: 0.6
+      per_beta_start: 0.4
+      per_beta_steps: 1000000
+      grad_clip_norm: 10.0
+      fused_adam: true
+      model:
+        n_scan: 36
+        hidden:
+        - 256
+        - 256
+        actions_m_s_rad_s:
+        - - 0.3
+          - 0.0
+        - - 0.05
+          - 0.3
+        - - 0.05
+          - -0.3
 reward:
   name: bee
   _target_: eeslam.env.reward.BeeReward
-  alpha: 10.0
+  alpha: 100.0
   beta: 1.0
   gamma: 1.0
   alpha_exploit: null
   beta_exploit: null
   gamma_exploit: null
-  r_mapdone: 1.0
-  r_crash: -1.0
+  r_mapdone: 0.1
+  r_crash: -0.1
   map_done_threshold: 0.95
   explore_threshold: 0.95
   shaping_until: 0.96
@@ -132,3 +143,16 @@ seed: 0
 run_dir: null
 experiment: train
 method: DDS
+validation_worlds:
+- _target_: eeslam.world.load.file_world
+  name: tb3_world
+  path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_world.geometry.json
+- _target_: eeslam.world.load.file_world
+  name: tb3_house
+  path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_house.geometry.json
+- _target_: eeslam.world.load.file_world
+  name: tb3_dqn_stage4
+  path: ../shared/data/turtlebot3_worlds/geometry/turtlebot3_dqn_stage4.geometry.json
+- _target_: eeslam.world.load.file_world
+  name: houseexpo_1451
+  path: ../shared/data/houseexpo_sample/house_expo_room_1451.json
