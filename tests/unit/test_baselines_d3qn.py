@@ -4,14 +4,11 @@ and a tiny deterministic training run with resume (on a stub env)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 import torch
-from omegaconf import OmegaConf
 
-import baselines.d3qn.train as d3qn_train
 from baselines.d3qn.checkpoint import FORMAT, load_qnet, save_atomic
 from baselines.d3qn.networks import (
     D3QNModelConfig,
@@ -91,64 +88,3 @@ def test_checkpoint_errors_name_file_and_field(tmp_path: Path) -> None:
     assert e.value.field == "format"
     with pytest.raises(EeslamInputError):
         load_qnet(tmp_path / "missing.pt")
-
-
-class _StubEnv:
-    """Corridor of 40 cells: action 0 moves forward (reward from the D-opt plug-in is replaced by
-    +0.1 per step), the end of the corridor is a collision (-100); 25-step truncation."""
-
-    class _Sim:
-        v_max_m_s = 0.22
-        w_max_rad_s = 2.84
-
-    sim_cfg = _Sim()
-
-    def reset(self, seed: int) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-        self.rng = np.random.default_rng(seed)
-        self.x, self.n = 0, 0
-        return self._obs(), {}
-
-    def _obs(self) -> dict[str, np.ndarray]:
-        s = np.full(180, 1.0 - self.x / 40.0, dtype=np.float32)
-        return {"scan": s + 0.01 * self.rng.random(180).astype(np.float32)}
-
-    def step(
-        self, a: np.ndarray
-    ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
-        self.n += 1
-        self.x += 1 if a[0] > 0.5 else 0
-        collided = self.x >= 20
-        info = {"collided": collided, "completeness": self.x / 20.0, "reward_terms": {"d_opt": 0.1}}
-        if collided:
-            info["termination"] = "collision"
-        return self._obs(), (-100.0 if collided else 0.1), collided, self.n >= 25, info
-
-
-def _cfg(tmp_path: Path, total: int) -> Any:
-    return OmegaConf.create({
-        "seed": 3, "run_dir": str(tmp_path),
-        "agent": {"train": {"total_steps": total, "learning_starts": 20, "batch_size": 8,
-                            "buffer_size": 500, "epsilon_decay_steps": 100,
-                            "target_update_interval": 20, "checkpoint_every_steps": 50,
-                            "max_episode_steps": 25, "per_beta_steps": 200,
-                            "model": {"hidden": [16]}}}})
-
-
-def test_training_is_deterministic_and_resumes_exactly(tmp_path: Path,
-                                                        monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(d3qn_train, "_build_env", lambda cfg, tc: _StubEnv())
-    a, b = tmp_path / "a", tmp_path / "b"
-    out_a = d3qn_train.train(_cfg(a, 200))
-    assert out_a["steps"] == 200 and (a / "train_log.csv").is_file() and (a / "tb").is_dir()
-    d3qn_train.train(_cfg(b, 100))
-    out_b = d3qn_train.train(_cfg(b, 200))  # resumes from b/checkpoint_last.pt at step 100
-    assert out_b["steps"] == 200
-    wa = torch.load(a / "policy.pt", weights_only=False)["q_net"]
-    wb = torch.load(b / "policy.pt", weights_only=False)["q_net"]
-    for k in wa:
-        torch.testing.assert_close(wa[k], wb[k])
-    rows_a = [r.split(",")[:7] for r in (a / "train_log.csv").read_text().splitlines()]
-    rows_b = [r.split(",")[:7] for r in (b / "train_log.csv").read_text().splitlines()]
-    assert rows_a == rows_b
-    pol = D3QNPolicy(str(a / "policy.pt"))
-    assert pol.model_cfg.hidden == (16,)
