@@ -6,3 +6,6 @@ Data flows one way::
 """
 
 __version__ = "0.1.0"
+
+# Importing eeslam registers the Gymnasium ids (eeslam/ActiveSlam-v0 and its variants).
+import eeslam.env  # noqa: E402,F401

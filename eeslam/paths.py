@@ -24,3 +24,7 @@ def shared_data_dir() -> Path:
 def shared_data_path(*parts: str) -> Path:
     """A path inside :func:`shared_data_dir` (not checked for existence)."""
     return shared_data_dir().joinpath(*parts)
+
+
+#: The Hydra config tree (``conf/``): every group's named settings (``conf/<group>/<name>.yaml``).
+CONF_DIR = REPO_ROOT / "conf"

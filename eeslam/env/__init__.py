@@ -1,8 +1,8 @@
-"""The Gymnasium environment ``eeslam/ActiveSlam-v0`` with plug-in mapping and reward."""
+"""The Gymnasium environment ``eeslam/ActiveSlam-v0`` and its variants (see
+:mod:`eeslam.env.registration`), with plug-in mapping, reward and rendering."""
 
-from gymnasium.envs.registration import register, registry
+from eeslam.env.registration import ENV_ID, register_all
 
-ENV_ID = "eeslam/ActiveSlam-v0"
+register_all()
 
-if ENV_ID not in registry:
-    register(id=ENV_ID, entry_point="eeslam.env.active_slam_env:make_env")
+__all__ = ["ENV_ID"]

@@ -76,9 +76,13 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
     cast_grid, explorable
         Precomputed ray-casting grid and :func:`~eeslam.world.coverage.explorable_mask` of
         ``world`` (let a vector env share them).
+    render_mode
+        ``None``, ``"rgb_array"`` (:meth:`render` returns the frame of
+        :func:`eeslam.env.render.render_frame`) or ``"human"`` (a matplotlib window, updated
+        every step).
     """
 
-    metadata: dict[str, Any] = {"render_modes": []}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 5}
 
     def __init__(
         self,
@@ -95,8 +99,15 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         completeness_count: Literal["explorable", "all"] = "explorable",
         cast_grid: CastGrid | None = None,
         explorable: np.ndarray | None = None,
+        render_mode: str | None = None,
     ) -> None:
         super().__init__()
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise EeslamInputError(None, "render_mode", f"must be one of "
+                                   f"{self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.render_mode = render_mode
+        self._path_xy: list[tuple[float, float]] = []
+        self._viewer: Any = None
         self.world = world
         self.sim_cfg = sim_cfg if sim_cfg is not None else SimConfig()
         self.slam: SlamBackend = slam if slam is not None else OracleSlam()
@@ -180,6 +191,9 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._prev_action = np.zeros(2, dtype=np.float32)
         self._last = st
         self._completeness = self._completeness_now()
+        self._path_xy = [(st.pose_true.x_m, st.pose_true.y_m)]
+        if self.render_mode == "human":
+            self.render()
         return self._observe(st.scan), self._info(st, {})
 
     def step(
@@ -209,6 +223,9 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         reward, terms = self.reward_fn(ctx)
         self._prev_action = np.asarray(action, dtype=np.float32).copy()
         self._last = st
+        self._path_xy.append((st.pose_true.x_m, st.pose_true.y_m))
+        if self.render_mode == "human":
+            self.render()
         map_done = (self.map_done_threshold is not None
                     and self._completeness >= self.map_done_threshold)
         terminated = bool(st.collided or map_done)
@@ -230,6 +247,46 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
             completeness=self._completeness, prev_action=self._prev_action.copy(),
             dt_s=self.sim_cfg.dt_s, v_max_m_s=self.sim_cfg.v_max_m_s,
             w_max_rad_s=self.sim_cfg.w_max_rad_s)
+
+    def render_rgb(self) -> np.ndarray:
+        """The current frame ``(H, W, 3)`` uint8, whatever ``render_mode`` is (used by videos)."""
+        if self._last is None:
+            raise RuntimeError("ActiveSlamEnv.render called before reset")
+        from eeslam.env.render import FrameInput, render_frame
+
+        return render_frame(FrameInput(
+            occupancy=self.slam.occupancy(), pose_true=self._last.pose_true,
+            pose_est=self.slam.pose, scan=self._last.scan,
+            path_xy_m=np.asarray(self._path_xy, dtype=np.float64).reshape(-1, 2),
+            robot_radius_m=self.sim_cfg.robot_radius_m, t_s=self._last.t_s,
+            completeness=self._completeness))
+
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
+        """``rgb_array``: the frame; ``human``: draw it in a matplotlib window; else nothing."""
+        if self.render_mode is None:
+            return None
+        frame = self.render_rgb()
+        if self.render_mode == "rgb_array":
+            return frame
+        import matplotlib.pyplot as plt
+
+        if self._viewer is None:
+            plt.ion()
+            fig, ax = plt.subplots(num=f"eeslam {self.world.name}")
+            ax.set_axis_off()
+            self._viewer = ax.imshow(frame)
+        else:
+            self._viewer.set_data(frame)
+        plt.pause(1.0 / self.metadata["render_fps"])
+        return None
+
+    def close(self) -> None:
+        if self._viewer is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self._viewer.figure)
+            self._viewer = None
+        super().close()
 
     @property
     def steps(self) -> int:
