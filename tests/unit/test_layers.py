@@ -16,7 +16,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("eeslam.sim",),
     ("eeslam.datasets", "eeslam.slam"),
     ("eeslam.env", "eeslam.policy"),
-    ("eeslam.agents", "baselines"),
+    ("eeslam.agents", "baselines", "eeslam.sb3"),
     ("eeslam.rollout",),
     ("eeslam.recording", "eeslam.metrics"),
     ("eeslam.audit", "eeslam.tables", "eeslam.claims", "eeslam.report", "eeslam.figures"),

@@ -1,0 +1,66 @@
+"""SB3 interop: the example trains TD3/SAC/PPO with the map + scan extractor, and the saved
+model runs through ``eeslam-run agent=sb3`` into the tables like any other method."""
+
+from __future__ import annotations
+
+import runpy
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+
+pytest.importorskip("stable_baselines3")
+
+from eeslam.errors import EeslamInputError  # noqa: E402
+from eeslam.report.results import load_results  # noqa: E402
+from eeslam.runner import run_one  # noqa: E402
+from eeslam.sb3.policy import Sb3Policy, infer_algo  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "train_sb3.py"
+
+
+def _train(tmp_path: Path, algo: str, steps: int) -> Path:
+    out = tmp_path / f"{algo}.zip"
+    argv = sys.argv
+    sys.argv = [str(EXAMPLE), "--algo", algo, "--steps", str(steps), "--out", str(out)]
+    try:
+        with pytest.raises(SystemExit) as done:
+            runpy.run_path(str(EXAMPLE), run_name="__main__")
+    finally:
+        sys.argv = argv
+    assert done.value.code == 0 and out.is_file()
+    return out
+
+
+def test_ppo_example_trains_and_runs_in_the_harness_and_tables(tmp_path: Path) -> None:
+    t0 = time.perf_counter()
+    model = _train(tmp_path, "ppo", 1024)
+    assert time.perf_counter() - t0 < 120
+    assert infer_algo(model) == "ppo"
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("config", overrides=[
+            "agent=sb3", f"agent.path={model}", "env=env1", "slam=oracle", "max_steps=40",
+            f"results_root={tmp_path / 'results'}", "experiment_name=sb3", "progress=false",
+            "figure=false"])
+    metrics = run_one(cfg)
+    assert metrics["run"]["method"] == "SB3" and metrics["run"]["n_steps"] > 0
+    rs = load_results(tmp_path / "results" / "sb3")
+    assert "SB3" in rs.methods
+
+
+def test_bad_model_path_is_an_input_error(tmp_path: Path) -> None:
+    with pytest.raises(EeslamInputError, match="agent.path"):
+        Sb3Policy(str(tmp_path / "missing.zip"))
+    (tmp_path / "junk.zip").write_text("no zip", encoding="utf-8")
+    with pytest.raises(EeslamInputError, match="not a Stable-Baselines3 model"):
+        Sb3Policy(str(tmp_path / "junk.zip"))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algo", ["td3", "sac"])
+def test_off_policy_examples_train_a_few_thousand_steps(tmp_path: Path, algo: str) -> None:
+    model = _train(tmp_path, algo, 3000)
+    assert infer_algo(model) == algo
