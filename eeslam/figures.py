@@ -7,7 +7,13 @@
   the exploitation phase of a two-phase method in orange) over each method's map;
 * :func:`figure_evo` — per environment, ground truth vs. SLAM estimate drawn with evo's plotting;
 * :func:`figure_collision_rate` — Fig. 7: collision rate over training episodes from the shipped
-  training logs (``results/checkpoints/<agent>/train_log.csv``).
+  training logs (``results/checkpoints/<agent>/train_log.csv``);
+* :func:`eeslam.report.curve_figures.figure_completeness` — completeness against time and path
+  length per method and environment, 95 % bands over seeds (from ``steps.csv``).
+
+Every figure uses one style (:mod:`eeslam.report.style`, ``eeslam.mplstyle``), is written as PNG
+and PDF, draws maps in metres on equal axes with a free / occupied / unknown key, and marks each
+path's start (circle), end (square) and collisions (cross).
 
 Everything reads run folders (:mod:`eeslam.recording`) only; nothing here runs an episode.
 ``python -m eeslam.figures RESULTS_DIR --out DIR`` writes all of them and a ``figures.json``
@@ -22,7 +28,7 @@ import logging
 import os
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +36,7 @@ import numpy as np
 
 from eeslam.metrics.tum import read_tum
 from eeslam.recording import atomic_write_json, is_finished, read_map
+from eeslam.report.style import map_key_handles, method_colour, save_figure, use_style
 from eeslam.types import OccupancyGrid
 from eeslam.world.base import World
 
@@ -52,6 +59,7 @@ class RunView:
     traj_true: np.ndarray
     traj_est: np.ndarray
     phases: tuple[str, ...]
+    collisions_xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 def map_image(grid: OccupancyGrid) -> np.ndarray:
@@ -68,12 +76,21 @@ def _extent(grid: OccupancyGrid) -> tuple[float, float, float, float]:
     return (s.origin_x_m, s.origin_x_m + s.width_m, s.origin_y_m, s.origin_y_m + s.height_m)
 
 
-def draw_map_and_path(ax: Any, grid: OccupancyGrid, traj_true: np.ndarray,
-                      phases: Sequence[str] | None = None, traj_est: np.ndarray | None = None,
-                      ) -> None:
-    """Draw a map and a path on a matplotlib axis (metres, world frame)."""
+def draw_map(ax: Any, grid: OccupancyGrid) -> None:
+    """A map in metres (world frame) on equal axes."""
     ax.imshow(map_image(grid), cmap="gray", vmin=0, vmax=255, origin="lower",
               extent=_extent(grid), interpolation="nearest")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def draw_map_and_path(ax: Any, grid: OccupancyGrid, traj_true: np.ndarray,
+                      phases: Sequence[str] | None = None, traj_est: np.ndarray | None = None,
+                      collisions_xy: np.ndarray | None = None) -> None:
+    """Draw a map and a path on a matplotlib axis (metres, world frame) with start (circle),
+    end (square) and collision (cross) markers."""
+    draw_map(ax, grid)
     if traj_est is not None and len(traj_est):
         ax.plot(traj_est[:, 1], traj_est[:, 2], color="tab:red", lw=0.6, alpha=0.7,
                 label="SLAM estimate")
@@ -84,47 +101,71 @@ def draw_map_and_path(ax: Any, grid: OccupancyGrid, traj_true: np.ndarray,
             if sel.any():
                 xy = np.where(sel[:, None], traj_true[:, 1:3], np.nan)
                 ax.plot(xy[:, 0], xy[:, 1], color=colour, lw=1.0, label=f"path ({phase})")
-        ax.plot(traj_true[0, 1], traj_true[0, 2], "o", color="tab:green", ms=4, label="start")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
+        ax.plot(traj_true[0, 1], traj_true[0, 2], "o", color="tab:green", ms=5, mec="k",
+                mew=0.5, label="start", zorder=5)
+        ax.plot(traj_true[-1, 1], traj_true[-1, 2], "s", color="tab:purple", ms=5, mec="k",
+                mew=0.5, label="end", zorder=5)
+    if collisions_xy is not None and len(collisions_xy):
+        ax.plot(collisions_xy[:, 0], collisions_xy[:, 1], "x", color="crimson", ms=7, mew=1.5,
+                label="collision", zorder=6)
+
+
+def _legend_below(fig: Any, axes: Any, with_map_key: bool = True) -> None:
+    """One legend for the figure, below the panels (never over a map)."""
+    handles, labels = [], []
+    for ax in np.ravel(axes):
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if lab not in labels:
+                handles.append(h)
+                labels.append(lab)
+    if with_map_key:
+        for h in map_key_handles():
+            handles.append(h)
+            labels.append(h.get_label())
+    if handles:
+        fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                   ncol=min(len(handles), 8))
 
 
 def _save(fig: Any, path: Path) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.stem}.part.png")
-    fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    os.replace(tmp, path)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
-    return path
+    """Write ``path`` (PNG) and its PDF twin; return the PNG path."""
+    return save_figure(fig, Path(path))[0]
 
 
 def plot_run(path: Path, final_map: OccupancyGrid, traj_true: np.ndarray,
              traj_est: np.ndarray | None = None, world: World | None = None, title: str = "",
-             phases: Sequence[str] | None = None) -> Path:
-    """A run's map and path as a PNG (like one panel of the paper's Figs. 8–11)."""
+             phases: Sequence[str] | None = None,
+             collisions_xy: np.ndarray | None = None) -> Path:
+    """A run's map and path as PNG + PDF (like one panel of the paper's Figs. 8–11)."""
     import matplotlib.pyplot as plt
 
     del world  # the map carries its own geometry
-    fig, ax = plt.subplots(figsize=(6, 6))
-    draw_map_and_path(ax, final_map, np.asarray(traj_true), phases, traj_est)
+    use_style()
+    fig, ax = plt.subplots(figsize=(5, 5.6), layout="constrained")
+    draw_map_and_path(ax, final_map, np.asarray(traj_true), phases, traj_est, collisions_xy)
     ax.set_title(title)
-    ax.legend(loc="upper right", fontsize=7)
+    _legend_below(fig, ax)
     return _save(fig, Path(path))
 
 
 # ----------------------------------------------------------------------------- reading runs
-def _phases_of(run_dir: Path, n: int) -> tuple[str, ...]:
+def _steps_of(run_dir: Path, n: int) -> tuple[tuple[str, ...], np.ndarray]:
+    """Phases (one per trajectory pose) and collision points ``(k, 2)`` of ``steps.csv``."""
     steps = run_dir / "steps.csv"
+    none = np.zeros((0, 2))
     if not steps.is_file():
-        return ("explore",) * n
-    lines = steps.read_text(encoding="utf-8").splitlines()[1:]
-    out = tuple(line.rsplit(",", 1)[-1] for line in lines)
+        return ("explore",) * n, none
+    import pandas as pd
+
+    df = pd.read_csv(steps)
+    out = tuple(str(p) for p in df["phase"]) if "phase" in df else ()
     if len(out) == n - 1 and out:  # the trajectory has the start pose prepended
         out = (out[0], *out)
-    return out if len(out) == n else ("explore",) * n
+    hits = none
+    if {"collided", "x_true_m", "y_true_m"} <= set(df.columns):
+        sel = df["collided"].astype(int).to_numpy() == 1
+        hits = df.loc[sel, ["x_true_m", "y_true_m"]].to_numpy(dtype=float)
+    return (out if len(out) == n else ("explore",) * n), hits
 
 
 def collect_runs(results_dir: Path) -> list[RunView]:
@@ -136,6 +177,7 @@ def collect_runs(results_dir: Path) -> list[RunView]:
             continue
         run = json.loads(metrics_path.read_text(encoding="utf-8")).get("run", {})
         true = read_tum(run_dir / "traj_true.tum")
+        phases, hits = _steps_of(run_dir, len(true))
         views.append(RunView(
             env=str(run.get("env", run_dir.parent.parent.name)),
             method=str(run.get("method", run_dir.parent.name)),
@@ -144,7 +186,8 @@ def collect_runs(results_dir: Path) -> list[RunView]:
             final_map=read_map(run_dir / "map.yaml"),
             traj_true=true,
             traj_est=read_tum(run_dir / "traj_est.tum"),
-            phases=_phases_of(run_dir, len(true)),
+            phases=phases,
+            collisions_xy=hits,
         ))
     return views
 
@@ -162,86 +205,114 @@ def _methods(runs: Sequence[RunView]) -> list[str]:
 
 
 # ----------------------------------------------------------------------------- figures
+def _panel_size(runs: Sequence[RunView], width_in: float) -> tuple[float, float]:
+    """Panel ``(width, height)`` in inches following the maps' aspect (no empty bands)."""
+    ratios = [v.final_map.spec.height_m / max(v.final_map.spec.width_m, 1e-9) for v in runs]
+    return width_in, width_in * float(np.clip(max(ratios, default=1.0), 0.3, 3.0))
+
+
+def _no_run(ax: Any) -> None:
+    ax.text(0.5, 0.5, "no run", ha="center", va="center", transform=ax.transAxes)
+    ax.set_axis_off()
+
+
 def figure_maps(runs: Sequence[RunView], out_dir: Path) -> Path:
-    """Fig. 8: the final SLAM maps, rows = environments, columns = methods (lowest seed)."""
+    """Fig. 8: the final SLAM maps, rows = environments, columns = methods (lowest seed), each
+    environment's panels on one scale in metres, with the map key below."""
     import matplotlib.pyplot as plt
 
+    use_style()
     pick = _first_seed(runs)
     envs, methods = sorted({r.env for r in runs}), _methods(runs)
-    fig, axes = plt.subplots(len(envs), len(methods), squeeze=False,
-                             figsize=(3.2 * len(methods), 3.2 * len(envs)))
+    w, h = _panel_size(runs, 2.6)
+    fig, axes = plt.subplots(len(envs), len(methods), squeeze=False, layout="constrained",
+                             figsize=(w * len(methods), h * len(envs) + 0.5))
     for i, env in enumerate(envs):
+        first = None
         for j, method in enumerate(methods):
             ax = axes[i][j]
             view = pick.get((env, method))
             if view is None:
-                ax.text(0.5, 0.5, "no run", ha="center", va="center", transform=ax.transAxes)
-                ax.set_axis_off()
+                _no_run(ax)
                 continue
-            ax.imshow(map_image(view.final_map), cmap="gray", vmin=0, vmax=255, origin="lower",
-                      extent=_extent(view.final_map), interpolation="nearest")
-            ax.set_title(f"{env} — {method} (seed {view.seed})", fontsize=9)
-            ax.set_xticks([])
-            ax.set_yticks([])
+            draw_map(ax, view.final_map)
+            if first is None:
+                first = ax
+            else:
+                ax.sharex(first)
+                ax.sharey(first)
+            ax.set_title(f"{method} (seed {view.seed})" if i == 0 else f"seed {view.seed}")
+            if j:
+                ax.set_ylabel("")
+            if i < len(envs) - 1:
+                ax.set_xlabel("")
+        axes[i][0].annotate(env, xy=(-0.35, 0.5), xycoords="axes fraction", rotation=90,
+                            ha="center", va="center", fontweight="bold")
+    _legend_below(fig, axes)
     fig.suptitle("Final SLAM maps (cf. paper Fig. 8)")
     return _save(fig, out_dir / "fig8_maps.png")
 
 
 def figure_trajectories(runs: Sequence[RunView], out_dir: Path) -> list[Path]:
-    """Figs. 9–11: per environment, each method's path over its map (lowest seed)."""
+    """Figs. 9–11: per environment, each method's path over its map (lowest seed), one scale."""
     import matplotlib.pyplot as plt
 
+    use_style()
     pick = _first_seed(runs)
     methods = _methods(runs)
     paths = []
     for env in sorted({r.env for r in runs}):
-        fig, axes = plt.subplots(1, len(methods), squeeze=False,
-                                 figsize=(3.6 * len(methods), 3.8))
+        w, h = _panel_size([r for r in runs if r.env == env], 3.0)
+        fig, axes = plt.subplots(1, len(methods), squeeze=False, layout="constrained",
+                                 figsize=(w * len(methods), h + 0.9), sharex=True, sharey=True)
         for j, method in enumerate(methods):
             ax = axes[0][j]
             view = pick.get((env, method))
             if view is None:
-                ax.text(0.5, 0.5, "no run", ha="center", va="center", transform=ax.transAxes)
-                ax.set_axis_off()
+                _no_run(ax)
                 continue
-            draw_map_and_path(ax, view.final_map, view.traj_true, view.phases)
-            ax.set_title(f"{method}", fontsize=10)
-            ax.legend(loc="upper right", fontsize=6)
-        fig.suptitle(f"{env}: robot paths (blue; exploitation orange), cf. paper Figs. 9–11")
+            draw_map_and_path(ax, view.final_map, view.traj_true, view.phases,
+                              collisions_xy=view.collisions_xy)
+            ax.set_title(method)
+            if j:
+                ax.set_ylabel("")
+        _legend_below(fig, axes)
+        fig.suptitle(f"{env}: robot paths (exploitation orange), cf. paper Figs. 9–11")
         paths.append(_save(fig, out_dir / f"fig_traj_{env}.png"))
     return paths
 
 
 def figure_evo(runs: Sequence[RunView], out_dir: Path) -> list[Path]:
-    """Per environment, ground truth vs. SLAM estimate, drawn by ``evo.tools.plot``."""
+    """Per environment, ground truth vs. SLAM estimate (the trajectories evo's APE compares),
+    in the figures' style, one scale in metres."""
     import matplotlib.pyplot as plt
-    from evo.tools import plot as evo_plot
 
-    from eeslam.metrics.trajectory import to_evo
-
+    use_style()
     pick = _first_seed(runs)
     methods = _methods(runs)
     paths = []
     for env in sorted({r.env for r in runs}):
-        fig = plt.figure(figsize=(3.8 * len(methods), 3.8))
+        fig, axes = plt.subplots(1, len(methods), squeeze=False, layout="constrained",
+                                 figsize=(3.0 * len(methods), 3.6), sharex=True, sharey=True)
         for j, method in enumerate(methods):
-            ax = fig.add_subplot(1, len(methods), j + 1)
+            ax = axes[0][j]
             view = pick.get((env, method))
             if view is None or len(view.traj_true) < 2 or len(view.traj_est) < 2:
-                ax.set_axis_off()
+                _no_run(ax)
                 continue
-            evo_plot.traj(ax, evo_plot.PlotMode.xy, to_evo(view.traj_true, "ground truth"),
-                          style="--", color="gray", label="ground truth")
-            evo_plot.traj(ax, evo_plot.PlotMode.xy, to_evo(view.traj_est, "SLAM"),
-                          color="tab:red", label="SLAM estimate")
-            ax.set_title(method, fontsize=10)
-            ax.set_aspect("equal")
-            ax.legend(fontsize=6)
-        fig.suptitle(f"{env}: trajectories, ground truth vs. SLAM estimate (evo)")
+            ax.plot(view.traj_true[:, 1], view.traj_true[:, 2], "--", color="0.4",
+                    label="ground truth")
+            ax.plot(view.traj_est[:, 1], view.traj_est[:, 2], color="tab:red", lw=0.9,
+                    label="SLAM estimate")
+            ax.plot(view.traj_true[0, 1], view.traj_true[0, 2], "o", color="tab:green", ms=5,
+                    mec="k", mew=0.5, label="start")
+            ax.set_aspect("equal", adjustable="box")
+            ax.set_title(method)
+            ax.set_xlabel("x (m)")
+            ax.set_ylabel("y (m)" if j == 0 else "")
+        _legend_below(fig, axes, with_map_key=False)
+        fig.suptitle(f"{env}: trajectories, ground truth vs. SLAM estimate")
         paths.append(_save(fig, out_dir / f"fig_evo_{env}.png"))
-    import matplotlib
-
-    matplotlib.rcdefaults()  # evo's import sets a seaborn style globally; later figures keep ours
     return paths
 
 
@@ -273,11 +344,11 @@ def figure_collision_rate(logs: dict[str, Path], out_dir: Path) -> Path | None:
     present = {k: p for k, p in logs.items() if p.is_file()}
     if not present:
         return None
-    fig, ax = plt.subplots(figsize=(6, 3.6))
-    colours = {"DDS": "tab:red", "Ours": "tab:blue"}
+    use_style()
+    fig, ax = plt.subplots(figsize=(6, 3.6), layout="constrained")
     for label, path in present.items():
         x, rate = collision_rate_curve(path)
-        ax.plot(x, rate, color=colours.get(label), lw=1.0, label=label)
+        ax.plot(x, rate, color=method_colour(label), lw=1.0, label=label)
     ax.axhline(0.2, color="gray", ls=":", lw=0.8, label="0.2")
     ax.set_xlabel("training episode")
     ax.set_ylabel("collision rate")
@@ -293,25 +364,45 @@ def default_training_logs(checkpoints_dir: Path) -> dict[str, Path]:
             "DDS": checkpoints_dir / "d3qn_dopt" / "train_log.csv"}
 
 
+def _run_figures(runs: list[RunView], out_dir: Path, made: dict[str, list[str]],
+                 missing: dict[str, str]) -> None:
+    from eeslam.report.curve_figures import figure_completeness
+
+    methods = _methods(runs)
+    jobs: list[tuple[str, Any]] = [
+        ("fig8_maps", figure_maps), ("fig9_11_trajectories", figure_trajectories),
+        ("evo_trajectories", figure_evo),
+        ("completeness_vs_time", lambda r, o: figure_completeness(r, o, methods, "t_s")),
+        ("completeness_vs_path", lambda r, o: figure_completeness(r, o, methods, "path_m"))]
+    for name, fn in jobs:
+        try:
+            result = fn(runs, out_dir)
+            paths = result if isinstance(result, list) else [result]
+            made[name] = [str(p) for p in paths]
+        except Exception as exc:
+            log.exception("figure %s failed", name)
+            missing[name] = f"{type(exc).__name__}: {exc}"
+
+
+def _videos(results_dir: Path) -> list[str]:
+    """The episode videos recorded in run folders (``eeslam-run video=true``)."""
+    root = Path(results_dir)
+    return sorted(str(p) for ext in ("mp4", "gif") for p in root.rglob(f"episode.{ext}"))
+
+
 def make_figures(results_dir: Path, out_dir: Path, checkpoints_dir: Path) -> dict[str, Any]:
-    """Write every figure; return (and write as ``figures.json``) a manifest
-    ``{"figures": {name: [paths]}, "missing": {name: reason}}``."""
+    """Write every figure (PNG and PDF); return (and write as ``figures.json``) a manifest
+    ``{"figures": {name: [png paths]}, "pdf": {name: [pdf paths]}, "videos": [paths],
+    "missing": {name: reason}}``."""
     made: dict[str, list[str]] = {}
     missing: dict[str, str] = {}
     runs = collect_runs(results_dir)
     if not runs:
-        for name in ("fig8_maps", "fig9_11_trajectories", "evo_trajectories"):
+        for name in ("fig8_maps", "fig9_11_trajectories", "evo_trajectories",
+                     "completeness_vs_time", "completeness_vs_path"):
             missing[name] = f"no finished runs under {results_dir}"
     else:
-        for name, fn in (("fig8_maps", figure_maps), ("fig9_11_trajectories",
-                          figure_trajectories), ("evo_trajectories", figure_evo)):
-            try:
-                result = fn(runs, out_dir)
-                paths = result if isinstance(result, list) else [result]
-                made[name] = [str(p) for p in paths]
-            except Exception as exc:
-                log.exception("figure %s failed", name)
-                missing[name] = f"{type(exc).__name__}: {exc}"
+        _run_figures(runs, out_dir, made, missing)
     logs = default_training_logs(checkpoints_dir)
     try:
         fig7 = figure_collision_rate(logs, out_dir)
@@ -325,7 +416,12 @@ def make_figures(results_dir: Path, out_dir: Path, checkpoints_dir: Path) -> dic
                 missing["fig7_collision_rate_partial"] = f"no training log for {absent}"
     except Exception as exc:
         missing["fig7_collision_rate"] = f"{type(exc).__name__}: {exc}"
-    manifest = {"figures": made, "missing": missing}
+    pdf = {k: [str(Path(p).with_suffix(".pdf")) for p in v
+               if Path(p).with_suffix(".pdf").is_file()] for k, v in made.items()}
+    videos = _videos(results_dir)
+    if not videos:
+        missing["episode_video"] = f"no episode.mp4/gif under {results_dir} (eeslam-run video=true)"
+    manifest = {"figures": made, "pdf": pdf, "videos": videos, "missing": missing}
     atomic_write_json(out_dir / "figures.json", manifest)
     return manifest
 
