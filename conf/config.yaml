@@ -18,7 +18,11 @@ experiment_name: adhoc   # results/<experiment_name>/...; set by conf/experiment
 method: ${agent.method}  # the table row name (MC, FD, DDS, Ours); names the run folder
 results_root: results
 progress: true           # tqdm bar over the episode's steps
-figure: true             # map_trajectory.png in the run folder
+figure: true             # map_trajectory.png (+ .pdf) in the run folder
+video: false             # episode.mp4 of map + robot + scan in the run folder (eeslam.video)
+video_every_steps: 5     # one video frame every this many control steps
+video_fps: 10            # frames per second of the video
+video_format: mp4        # mp4 (H.264, imageio-ffmpeg) | gif
 force: false             # re-run a finished run folder (even one with other settings)
 torch_threads: 1
 env_class: eeslam.env.active_slam_env.ActiveSlamEnv  # the class build_env constructs
@@ -37,7 +41,8 @@ hydra:
     config:
       override_dirname:
         exclude_keys: [env, method, seed, experiment, +experiment, experiment_name, results_root,
-                       progress, figure, force]
+                       progress, figure, force, video, video_every_steps, video_fps,
+                       video_format]
   callbacks:
     score:
       _target_: eeslam.cli.callbacks.ScoreAfterMultirun

@@ -26,7 +26,7 @@ from omegaconf import DictConfig, OmegaConf
 #: where results go, how progress is shown, whether a figure is drawn, re-run switches.
 PRESENTATION_KEYS: frozenset[str] = frozenset({
     "hydra", "results_root", "experiment_name", "experiment", "run_dir", "progress", "figure",
-    "force", "video",
+    "force", "video", "video_every_steps", "video_fps", "video_format",
 })
 #: Length of the hex key (40 bits: collisions are negligible among one folder's runs).
 KEY_LENGTH = 10

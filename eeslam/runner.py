@@ -126,9 +126,10 @@ class StepObserver:
     the end of each phase (snapshotted at the first step of the next phase, so it includes that
     one step), which the metrics use for per-phase completeness."""
 
-    def __init__(self, env: Any, bar: Any) -> None:
+    def __init__(self, env: Any, bar: Any, frames: Any = None) -> None:
         self.env = env
         self.bar = bar
+        self.frames = frames  # an eeslam.video.FrameCollector (video=true) or None
         self.phase_maps: dict[str, OccupancyGrid] = {}
         self._phase: str | None = None
 
@@ -136,6 +137,8 @@ class StepObserver:
         if self._phase is not None and rec.phase != self._phase:
             self.phase_maps.setdefault(self._phase, self.env.slam.occupancy())
         self._phase = rec.phase
+        if self.frames is not None:
+            self.frames.capture()
         self.bar.update(1)
         if self.bar.n % 50 == 0:
             self.bar.set_postfix(M=f"{rec.completeness:.3f}", t=f"{rec.t_s:.0f}s", refresh=False)
@@ -168,10 +171,38 @@ def _run_figure(run_dir: Path, world: World, episode: EpisodeRecord, arrays: dic
     try:
         from eeslam.figures import plot_run
 
+        hits = np.array([[s.pose_true.x_m, s.pose_true.y_m] for s in episode.steps
+                         if s.collided]).reshape(-1, 2)
         plot_run(run_dir / "map_trajectory.png", episode.final_map, arrays["traj_true"],
-                 arrays["traj_est"], world=world, title=title, phases=phases)
+                 arrays["traj_est"], world=world, title=title, phases=phases,
+                 collisions_xy=hits)
     except Exception as exc:  # a figure must never lose a finished run
         log.exception("figure failed")
+        return f"{type(exc).__name__}: {exc}"
+    return None
+
+
+def _frame_collector(cfg: DictConfig, env: Any) -> Any:
+    """A frame collector when ``cfg.video`` is on (``video_every_steps`` apart), else ``None``."""
+    if not bool(cfg.get("video", False)):
+        return None
+    from eeslam.video import FrameCollector
+
+    return FrameCollector(env, int(cfg.get("video_every_steps", 5)))
+
+
+def _write_video(cfg: DictConfig, run_dir: Path, frames: Any) -> str | None:
+    """Write ``episode.<video_format>`` from ``frames``; the one-line reason if it failed."""
+    if frames is None:
+        return None
+    try:
+        from eeslam.video import write_video
+
+        frames.capture(force=True)  # the last frame, whatever the stride
+        fmt = str(cfg.get("video_format", "mp4"))
+        write_video(frames.frames, run_dir / f"episode.{fmt}", float(cfg.get("video_fps", 10)))
+    except Exception as exc:  # a video must never lose a finished run
+        log.exception("video failed")
         return f"{type(exc).__name__}: {exc}"
     return None
 
@@ -269,10 +300,12 @@ def _run_and_record(
     if "torch" in sys.modules:
         sys.modules["torch"].set_num_threads(int(cfg.get("torch_threads", 1)))
     rng = np.random.default_rng(int(cfg.seed))
+    frames = _frame_collector(cfg, env)
     with _progress_bar(cfg, label, bar_position) as bar:
-        observer = StepObserver(env, bar)
+        observer = StepObserver(env, bar, frames)
         episode = run_episode(env, policy, rng, int(cfg.get("max_steps", 2000)), on_step=observer)
     wall_s = time.perf_counter() - t0
+    video_error = _write_video(cfg, run_dir, frames)
     arrays = recorder.write_episode(episode, _initial_pose(env, world))
     write_map(run_dir, world_truth_map(world), stem="world")
     phases = arrays["phases"]
@@ -282,7 +315,8 @@ def _run_and_record(
         figure_error = _run_figure(run_dir, world, episode, arrays,
                                    f"{label} ({_slam_name(cfg)})", phases)
     metrics["run"] = _run_facts(cfg, settings, overrides, episode, wall_s)
-    metrics["run"].update(metrics_error=error, figure_error=figure_error)
+    metrics["run"].update(metrics_error=error, figure_error=figure_error,
+                          video_error=video_error)
     bad = non_finite_fields(metrics)
     if error is None and bad:
         error = f"non-finite metrics: {', '.join(bad[:5])}"

@@ -18,7 +18,7 @@ LAYERS: list[tuple[str, ...]] = [
     ("eeslam.env", "eeslam.policy"),
     ("eeslam.agents", "baselines", "eeslam.sb3"),
     ("eeslam.rollout",),
-    ("eeslam.recording", "eeslam.metrics"),
+    ("eeslam.recording", "eeslam.metrics", "eeslam.video"),
     ("eeslam.audit", "eeslam.tables", "eeslam.claims", "eeslam.report", "eeslam.figures"),
 ]
 
