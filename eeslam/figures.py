@@ -384,13 +384,27 @@ def _run_figures(runs: list[RunView], out_dir: Path, made: dict[str, list[str]],
             missing[name] = f"{type(exc).__name__}: {exc}"
 
 
-def _videos(results_dir: Path) -> list[str]:
-    """The episode videos recorded in run folders (``eeslam-run video=true``)."""
-    root = Path(results_dir)
-    return sorted(str(p) for ext in ("mp4", "gif") for p in root.rglob(f"episode.{ext}"))
+def _videos(videos_dir: Path, out_dir: Path) -> list[str]:
+    """The episode videos recorded in run folders (``eeslam-run video=true``) below
+    ``videos_dir``, copied to ``out_dir/episode_<env>_<method>_seed<k>.<ext>``."""
+    import shutil
+
+    out = []
+    for ext in ("mp4", "gif"):
+        for src in sorted(Path(videos_dir).rglob(f"episode.{ext}")):
+            run = src.parent
+            name = f"episode_{run.parents[2].name}_{run.parents[1].name}_{run.name}"
+            dst = out_dir / (name.replace("=", "") + f".{ext}")
+            tmp = dst.with_name(f".{dst.stem}.part.{ext}")
+            out_dir.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, tmp)
+            os.replace(tmp, dst)
+            out.append(str(dst))
+    return out
 
 
-def make_figures(results_dir: Path, out_dir: Path, checkpoints_dir: Path) -> dict[str, Any]:
+def make_figures(results_dir: Path, out_dir: Path, checkpoints_dir: Path,
+                 videos_dir: Path | None = None) -> dict[str, Any]:
     """Write every figure (PNG and PDF); return (and write as ``figures.json``) a manifest
     ``{"figures": {name: [png paths]}, "pdf": {name: [pdf paths]}, "videos": [paths],
     "missing": {name: reason}}``."""
@@ -418,9 +432,10 @@ def make_figures(results_dir: Path, out_dir: Path, checkpoints_dir: Path) -> dic
         missing["fig7_collision_rate"] = f"{type(exc).__name__}: {exc}"
     pdf = {k: [str(Path(p).with_suffix(".pdf")) for p in v
                if Path(p).with_suffix(".pdf").is_file()] for k, v in made.items()}
-    videos = _videos(results_dir)
+    videos_dir = Path(results_dir if videos_dir is None else videos_dir)
+    videos = _videos(videos_dir, out_dir) if videos_dir.is_dir() else []
     if not videos:
-        missing["episode_video"] = f"no episode.mp4/gif under {results_dir} (eeslam-run video=true)"
+        missing["episode_video"] = f"no episode.mp4/gif under {videos_dir} (eeslam-run video=true)"
     manifest = {"figures": made, "pdf": pdf, "videos": videos, "missing": missing}
     atomic_write_json(out_dir / "figures.json", manifest)
     return manifest
@@ -432,10 +447,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("results_dir", type=Path)
     parser.add_argument("--out", type=Path, default=Path("paper_tables"))
     parser.add_argument("--checkpoints", type=Path, default=Path("results/checkpoints"))
+    parser.add_argument("--videos", type=Path, default=None,
+                        help="folder searched for episode.mp4/gif (default: RESULTS_DIR)")
     args = parser.parse_args(argv)
-    manifest = make_figures(args.results_dir, args.out, args.checkpoints)
+    manifest = make_figures(args.results_dir, args.out, args.checkpoints, args.videos)
     for name, paths in manifest["figures"].items():
         print(f"{name}: {', '.join(paths)}")
+    for path in manifest["videos"]:
+        print(f"episode_video: {path}")
     for name, reason in manifest["missing"].items():
         print(f"{name}: NOT MADE — {reason}")
     return 0

@@ -11,8 +11,11 @@ Stages (each a subprocess, so that one failing stage is reported and the others 
    (Tables 3–4 beside the published values, and ``claims.md``; a failed run is named, never
    a silent gap);
 4. ``audit``   — ``eeslam-audit``, saved to ``paper_tables/audit.md``;
-5. ``figures`` — ``python -m eeslam.figures results/paper --out paper_tables``;
-6. ``report``  — ``paper_tables/REPORT.md`` (this module) shows all of it together, with a
+5. ``video``   — ``eeslam-run +experiment=paper experiment_name=video env=env1 method=Ours
+   seed=0 video=true``: one episode recorded as ``results/video/.../episode.mp4``;
+6. ``figures`` — ``python -m eeslam.figures results/paper --out paper_tables --videos
+   results/video`` (every figure as PNG and PDF; the video copied beside them);
+7. ``report``  — ``paper_tables/REPORT.md`` (this module) shows all of it together, with a
    status line per stage: a piece that is missing or failed is said so plainly.
 
 ``python -m eeslam.make_tables [--seeds N] [--workers W]``; exit code 0 only when every stage
@@ -124,6 +127,8 @@ def _figures_section(out: Path) -> str:
     for name, paths in manifest.get("figures", {}).items():
         lines.append(f"### {name}\n")
         lines += [f"![{name}]({Path(p).name})\n" for p in paths]
+    for video in manifest.get("videos", []):
+        lines.append(f"### episode video\n\n[{Path(video).name}]({Path(video).name})\n")
     missing = manifest.get("missing", {})
     if missing:
         lines.append("### Not made\n")
@@ -187,9 +192,13 @@ def run_pipeline(experiment: str = "paper", seeds: int | None = None, workers: i
                           + "```\n")
         (out / "audit.txt").unlink()
     stages.append(audit)
+    if not skip_runs:
+        stages.append(_python_module_stage("video", "eeslam.cli.run", [
+            f"+experiment={experiment}", "experiment_name=video", "env=env1", "method=Ours",
+            "seed=0", "video=true", "progress=false", f"results_root={results_root}"], None))
     stages.append(_python_module_stage("figures", "eeslam.figures", [
-        str(results), "--out", str(out), "--checkpoints", str(results_root / "checkpoints")],
-        None))
+        str(results), "--out", str(out), "--checkpoints", str(results_root / "checkpoints"),
+        "--videos", str(results_root / "video")], None))
     t0 = time.perf_counter()
     argv = "make tables" if os.environ.get("MAKELEVEL") else "python -m eeslam.make_tables"
     path = write_report(out, results, stages, argv)

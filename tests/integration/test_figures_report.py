@@ -58,8 +58,13 @@ def test_make_figures_and_report(tiny_results: Path, tmp_path: Path) -> None:
     (ckpt / "ddpg_bee" / "train_log.csv").write_text("episode,collided\n1,True\n2,False\n")
     out = tmp_path / "paper_tables"
     manifest = figures.make_figures(tiny_results, out, ckpt)
-    for name in ("fig8_maps", "fig9_11_trajectories", "evo_trajectories", "fig7_collision_rate"):
+    for name in ("fig8_maps", "fig9_11_trajectories", "evo_trajectories", "fig7_collision_rate",
+                 "completeness_vs_time", "completeness_vs_path"):
         assert all(Path(p).is_file() for p in manifest["figures"][name]), name
+        assert [Path(p).with_suffix(".pdf") for p in manifest["figures"][name]] == [
+            Path(p) for p in manifest["pdf"][name]], name
+        assert all(Path(p).read_bytes()[:5] == b"%PDF-" for p in manifest["pdf"][name]), name
+    assert "episode_video" in manifest["missing"] and manifest["videos"] == []
     assert "no training log for ['DDS']" in manifest["missing"]["fig7_collision_rate_partial"]
     stages = [make_tables.StageResult("tables", "eeslam-tables ...", "missing", 0.0,
                                       "module eeslam.cli.tables does not exist yet")]
