@@ -11,12 +11,12 @@ defaults:
   - optional method: null
   - _self_
 
-seed: 0
+seed: 0                  # seeds the run (world start choice, noise, policy); 0 is a seed like any other
 max_steps: 6000          # hard bound of the episode loop (control steps), whatever the policy does
 map_done_threshold: null # completeness in [0, 1] that ends the episode (null: the policy decides)
 experiment_name: adhoc   # results/<experiment_name>/...; set by conf/experiment/*.yaml
 method: ${agent.method}  # the table row name (MC, FD, DDS, Ours); names the run folder
-results_root: results
+results_root: results    # root folder of every run folder
 progress: true           # tqdm bar over the episode's steps
 figure: true             # map_trajectory.png (+ .pdf) in the run folder
 video: false             # episode.mp4 of map + robot + scan in the run folder (eeslam.video)
@@ -24,7 +24,7 @@ video_every_steps: 5     # one video frame every this many control steps
 video_fps: 10            # frames per second of the video
 video_format: mp4        # mp4 (H.264, imageio-ffmpeg) | gif
 force: false             # re-run a finished run folder (even one with other settings)
-torch_threads: 1
+torch_threads: 1         # torch CPU threads of a learned policy
 env_class: eeslam.env.active_slam_env.ActiveSlamEnv  # the class build_env constructs
 
 hydra:

@@ -27,12 +27,9 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
 
-from eeslam.cli.callbacks import ScoreAfterMultirun
 from eeslam.cli.processes import exit_on_sigterm, terminate_descendants
 from eeslam.errors import EeslamInputError
 from eeslam.paths import REPO_ROOT
-from eeslam.recording import is_finished, mark_failed
-from eeslam.runner import run_one
 
 log = logging.getLogger("eeslam.cli.run")
 CONF_DIR = REPO_ROOT / "conf"  # ``../../conf`` from this file
@@ -47,6 +44,9 @@ class _Outcome:
 
 
 def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
+    from eeslam.recording import is_finished, mark_failed
+    from eeslam.runner import run_one
+
     outcome.started = True
     hc = HydraConfig.get()
     out_dir = Path(hc.runtime.output_dir)
@@ -71,6 +71,13 @@ def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
 
 def main() -> None:
     """Console entry point of ``eeslam-run``."""
+    if {"-h", "--help"} & set(sys.argv[1:]):
+        from eeslam.cli.run_help import help_text
+
+        sys.stdout.write(help_text(CONF_DIR))
+        return
+    from eeslam.cli.callbacks import ScoreAfterMultirun
+
     outcome = _Outcome()
 
     # the repository's conf/ (an absolute path: Hydra resolves a relative one against the
