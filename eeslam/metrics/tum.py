@@ -14,7 +14,9 @@ True
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -45,35 +47,58 @@ def quat_xyzw_to_yaw(q: np.ndarray) -> np.ndarray:
     return np.arctan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
 
 
-def write_tum(path: str | Path, traj: np.ndarray) -> None:
-    """Write a ``(T, 4)`` ``[t_s, x_m, y_m, yaw_rad]`` trajectory as a TUM file (no header)."""
-    a = check_traj(traj)
+def _evo_trajectory(a: np.ndarray) -> Any:
+    from evo.core.trajectory import PoseTrajectory3D
+
     q = yaw_to_quat_xyzw(a[:, 3])
-    rows = np.column_stack([a[:, 0], a[:, 1], a[:, 2], np.zeros(len(a)), q])
-    Path(path).write_text(
-        "".join(" ".join(f"{v:.9f}" for v in row) + "\n" for row in rows), encoding="utf-8"
-    )
+    xyz = np.column_stack([a[:, 1], a[:, 2], np.zeros(len(a))])
+    return PoseTrajectory3D(xyz, q[:, [3, 0, 1, 2]], a[:, 0])  # evo keeps quaternions wxyz
 
 
-def read_tum(path: str | Path) -> np.ndarray:
-    """Read a TUM file into a ``(T, 4)`` ``[t_s, x_m, y_m, yaw_rad]`` array.
+def write_tum(path: str | Path, traj: np.ndarray) -> None:
+    """Write a ``(T, 4)`` ``[t_s, x_m, y_m, yaw_rad]`` trajectory as a TUM file (no header),
+    with ``evo.tools.file_interface.write_tum_trajectory_file``."""
+    from evo.tools import file_interface
 
-    Lines starting with ``#`` and blank lines are skipped. Raises :class:`EeslamInputError`
-    naming the file and line for a malformed row.
-    """
-    rows: list[list[float]] = []
+    file_interface.write_tum_trajectory_file(str(path), _evo_trajectory(check_traj(traj)))
+
+
+def _bad_line(path: str | Path) -> EeslamInputError:
+    """The project's message for the first malformed row (evo says only that one is)."""
     for i, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), start=1):
         s = line.strip()
         if not s or s.startswith("#"):
             continue
         parts = s.split()
         if len(parts) != 8:
-            raise EeslamInputError(path, f"line {i}", f"expected 8 numbers, got {len(parts)}")
+            return EeslamInputError(path, f"line {i}", f"expected 8 numbers, got {len(parts)}")
         try:
-            rows.append([float(p) for p in parts])
+            [float(p) for p in parts]
         except ValueError as exc:
-            raise EeslamInputError(path, f"line {i}", f"not a number: {exc}") from None
-    if not rows:
+            return EeslamInputError(path, f"line {i}", f"not a number: {exc}")
+    return EeslamInputError(path, "line 1", "no poses in file")
+
+
+def read_tum(path: str | Path) -> np.ndarray:
+    """Read a TUM file (``evo.tools.file_interface.read_tum_trajectory_file``) into a ``(T, 4)``
+    ``[t_s, x_m, y_m, yaw_rad]`` array.
+
+    Lines starting with ``#`` and blank lines are skipped. Raises :class:`EeslamInputError`
+    naming the file and line for a malformed row.
+    """
+    from evo.tools import file_interface
+
+    if not Path(path).is_file():
+        raise EeslamInputError(path, "file", "no such TUM file")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # numpy's "empty input file" before evo's error
+            traj = file_interface.read_tum_trajectory_file(str(path))
+    except (file_interface.FileInterfaceException, ValueError, IndexError):
+        raise _bad_line(path) from None
+    if traj.num_poses == 0:
         raise EeslamInputError(path, "line 1", "no poses in file")
-    m = np.asarray(rows, dtype=np.float64)
-    return np.column_stack([m[:, 0], m[:, 1], m[:, 2], quat_xyzw_to_yaw(m[:, 4:8])])
+    q = np.asarray(traj.orientations_quat_wxyz, dtype=np.float64)[:, [1, 2, 3, 0]]
+    xyz = np.asarray(traj.positions_xyz, dtype=np.float64)
+    return np.column_stack([np.asarray(traj.timestamps, dtype=np.float64), xyz[:, 0], xyz[:, 1],
+                            quat_xyzw_to_yaw(q)])
