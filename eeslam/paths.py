@@ -27,4 +27,4 @@ def shared_data_path(*parts: str) -> Path:
 
 
 #: The Hydra config tree (``conf/``): every group's named settings (``conf/<group>/<name>.yaml``).
-CONF_DIR = REPO_ROOT / "conf"
+CONF_DIR = Path(__file__).resolve().parent / "conf"

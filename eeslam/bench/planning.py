@@ -29,7 +29,7 @@ import numpy as np
 from omegaconf import OmegaConf
 
 from eeslam.atomic import atomic_write_json
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import CONF_DIR, REPO_ROOT
 from eeslam.types import FREE, OCCUPIED, UNKNOWN, GridSpec
 from eeslam.world.base import World
 
@@ -37,7 +37,7 @@ from eeslam.world.base import World
 def _env3() -> World:
     from eeslam.factory import build_world
 
-    return build_world(OmegaConf.load(REPO_ROOT / "conf" / "env" / "env3.yaml"))
+    return build_world(OmegaConf.load(CONF_DIR / "env" / "env3.yaml"))
 
 
 def partial_map(world: World, n_views: int = 3, range_m: float = 3.5) -> np.ndarray:

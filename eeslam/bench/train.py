@@ -41,7 +41,7 @@ from eeslam.agents.ddpg import (
 )
 from eeslam.agents.loop import TrainConfig, flushing_subnormals, train_loop
 from eeslam.agents.replay import ReplayBuffer
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import CONF_DIR, REPO_ROOT
 
 
 def _envs(num_envs: int, max_episode_steps: int = 1000) -> Any:
@@ -49,7 +49,7 @@ def _envs(num_envs: int, max_episode_steps: int = 1000) -> Any:
 
     from eeslam.agents.train import build_train_envs
 
-    with initialize_config_dir(config_dir=str(REPO_ROOT / "conf"), version_base="1.3"):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose("train")
     return build_train_envs(cfg, num_envs, max_episode_steps, None,
                             cfg.agent.train.get("random_start_clearance_m"))
@@ -59,7 +59,7 @@ def _shipped() -> tuple[DdpgConfig, int]:
     """The shipped training config's DDPG settings and ``updates_per_step``."""
     from omegaconf import OmegaConf
 
-    cfg = OmegaConf.load(REPO_ROOT / "conf" / "agent" / "ddpg_bee.yaml")
+    cfg = OmegaConf.load(CONF_DIR / "agent" / "ddpg_bee.yaml")
     ddpg = OmegaConf.to_container(cfg.train.ddpg, resolve=True)
     assert isinstance(ddpg, dict)
     return config_from_dict(ddpg), int(cfg.train.updates_per_step)

@@ -36,11 +36,11 @@ from typing import Any
 import yaml
 
 from eeslam.errors import EeslamInputError
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import CONF_DIR
 from eeslam.report.results import load_results
 from eeslam.report.scoring import read_scores, score_results
 
-DEFAULT_THRESHOLDS = REPO_ROOT / "conf" / "thresholds.yaml"
+DEFAULT_THRESHOLDS = CONF_DIR / "thresholds.yaml"
 WILDCARD = "*"
 
 

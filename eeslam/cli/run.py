@@ -29,10 +29,10 @@ from omegaconf.errors import OmegaConfBaseException
 
 from eeslam.cli.processes import exit_on_sigterm, terminate_descendants
 from eeslam.errors import EeslamInputError
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import CONF_DIR as PACKAGE_CONF_DIR
 
 log = logging.getLogger("eeslam.cli.run")
-CONF_DIR = REPO_ROOT / "conf"  # ``../../conf`` from this file
+CONF_DIR = PACKAGE_CONF_DIR  # eeslam/conf, inside the package
 
 
 class _Outcome:

@@ -25,7 +25,7 @@ import yaml
 from eeslam.datasets.carmen import read_laser_log
 from eeslam.datasets.relations import read_relations
 from eeslam.errors import EeslamInputError
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import CONF_DIR
 from eeslam.slam.log_runner import (
     ape_vs_reference,
     finite_or_none,
@@ -42,7 +42,7 @@ def build_backend(name: str, overrides: dict[str, Any] | None = None) -> Any:
     from hydra.utils import instantiate
     from omegaconf import OmegaConf
 
-    path = REPO_ROOT / "conf" / "slam" / f"{name}.yaml"
+    path = CONF_DIR / "slam" / f"{name}.yaml"
     cfg = OmegaConf.to_container(OmegaConf.load(path))
     assert isinstance(cfg, dict)
     for k in ("name", "method"):

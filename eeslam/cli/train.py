@@ -29,7 +29,7 @@ from omegaconf import DictConfig
 from eeslam.errors import EeslamInputError
 
 log = logging.getLogger("eeslam.cli.train")
-CONF_DIR = Path(__file__).resolve().parents[2] / "conf"  # ``../../conf`` from this file
+CONF_DIR = Path(__file__).resolve().parents[1] / "conf"  # eeslam/conf, inside the package
 
 
 def run(cfg: DictConfig) -> dict[str, Any]:

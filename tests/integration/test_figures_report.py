@@ -21,7 +21,7 @@ SEARCH = f"hydra.searchpath=[file://{HERE / 'conf'}]"
 def tiny_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
     root = tmp_path_factory.mktemp("res")
     for agent in ("circle_mc", "circle_fd", "circle_ours"):
-        with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        with initialize_config_dir(config_dir=str(ROOT / "eeslam" / "conf"), version_base="1.3"):
             cfg = compose("config", overrides=[SEARCH, "+experiment=tiny",
                                                f"results_root={root}", f"agent={agent}"])
         run_one(cfg)

@@ -28,7 +28,7 @@ RUN_FILES = {"config.yaml", "meta.json", "traj_true.tum", "traj_est.tum", "traj_
 
 
 def _cfg(tmp_path: Path, *overrides: str):
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+    with initialize_config_dir(config_dir=str(ROOT / "eeslam" / "conf"), version_base="1.3"):
         return compose("config", overrides=[SEARCH, "+experiment=tiny",
                                             f"results_root={tmp_path}", *overrides])
 

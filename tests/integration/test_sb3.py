@@ -40,7 +40,7 @@ def test_ppo_example_trains_and_runs_in_the_harness_and_tables(tmp_path: Path) -
     model = _train(tmp_path, "ppo", 1024)
     assert time.perf_counter() - t0 < 120
     assert infer_algo(model) == "ppo"
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+    with initialize_config_dir(config_dir=str(ROOT / "eeslam" / "conf"), version_base="1.3"):
         cfg = compose("config", overrides=[
             "agent=sb3", f"agent.path={model}", "env=env1", "slam=oracle", "max_steps=40",
             f"results_root={tmp_path / 'results'}", "experiment_name=sb3", "progress=false",

@@ -18,7 +18,7 @@ from eeslam.rollout import run_episode
 from eeslam.types import GridSpec, Pose2D
 from eeslam.world.base import World
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+CONF = Path(__file__).resolve().parents[2] / "eeslam" / "conf"
 
 
 def _cfg(*overrides: str):  # type: ignore[no-untyped-def]

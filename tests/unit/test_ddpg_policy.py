@@ -83,7 +83,7 @@ def test_observation_that_does_not_fit_names_file_and_field(ckpt: Path) -> None:
 def test_train_cli_runs_through_compose(tmp_path: Path) -> None:
     from eeslam.cli.train import run
 
-    with initialize_config_dir(config_dir=str(REPO_ROOT / "conf"), version_base="1.3"):
+    with initialize_config_dir(config_dir=str(REPO_ROOT / "eeslam" / "conf"), version_base="1.3"):
         cfg = compose("train", overrides=[
             "env=env1", f"run_dir={tmp_path / 'run'}", "agent.train.num_envs=2",
             "agent.train.total_env_steps=100", "agent.train.learning_starts=20",

@@ -16,7 +16,7 @@ from eeslam.agents.train import configs_of, table2_deviations
 from eeslam.errors import EeslamInputError
 
 torch.set_num_threads(1)
-CONF = Path(__file__).resolve().parents[2] / "conf"
+CONF = Path(__file__).resolve().parents[2] / "eeslam" / "conf"
 SMALL = NetConfig(hidden=32, map_features=16, conv_channels=(4, 8))
 SHAPES = {"scan": (180,), "prev_action": (2,), "map": (1, 16, 16)}
 

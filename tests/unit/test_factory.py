@@ -13,7 +13,7 @@ from eeslam.errors import EeslamInputError
 from eeslam.world.base import World
 
 ROOT = Path(__file__).resolve().parents[2]
-CONF = ROOT / "conf"
+CONF = ROOT / "eeslam" / "conf"
 STANDINS = ROOT / "tests" / "integration"
 SEARCH = f"hydra.searchpath=[file://{STANDINS / 'conf'}]"
 

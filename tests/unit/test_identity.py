@@ -18,7 +18,7 @@ from eeslam.identity import (
     variant_name,
 )
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+CONF = Path(__file__).resolve().parents[2] / "eeslam" / "conf"
 
 
 def _cfg(*overrides: str):

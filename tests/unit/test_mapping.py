@@ -18,7 +18,7 @@ from eeslam.slam.oracle import OracleSlam, SupportsKnownCount
 from eeslam.types import Pose2D, Scan
 from eeslam.world.coverage import completeness, explorable_mask
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+CONF = Path(__file__).resolve().parents[2] / "eeslam" / "conf"
 
 
 def _scan(ranges: list[float], n: int = 4) -> Scan:

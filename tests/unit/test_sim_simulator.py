@@ -15,7 +15,7 @@ from eeslam.sim.simulator import BatchSimulator, SimConfig, Simulator, footprint
 from eeslam.sim.testing import box_room_world, l_room_world
 from eeslam.types import Pose2D
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+CONF = Path(__file__).resolve().parents[2] / "eeslam" / "conf"
 EXACT = {"odom_alpha1": 0.0, "odom_alpha2": 0.0, "odom_alpha3": 0.0, "odom_alpha4": 0.0,
          "range_noise_std_m": 0.0}
 

@@ -12,7 +12,7 @@ from hydra import compose, initialize_config_dir
 from eeslam.identity import settings_of, variant_label, variant_name
 
 ROOT = Path(__file__).resolve().parents[2]
-CONF = ROOT / "conf"
+CONF = ROOT / "eeslam" / "conf"
 SEARCH = f"hydra.searchpath=[file://{ROOT / 'tests' / 'integration' / 'conf'}]"
 
 

@@ -14,7 +14,7 @@ from eeslam.paths import REPO_ROOT, shared_data_path
 from eeslam.world.figures import plot_world
 from eeslam.world.load import plan_world
 
-CONF = REPO_ROOT / "conf"
+CONF = REPO_ROOT / "eeslam" / "conf"
 TB3_GEOM = shared_data_path("turtlebot3_worlds", "geometry", "turtlebot3_dqn_stage1.geometry.json")
 
 
