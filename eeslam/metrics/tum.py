@@ -14,6 +14,7 @@ True
 
 from __future__ import annotations
 
+import logging
 import warnings
 from pathlib import Path
 from typing import Any
@@ -60,6 +61,7 @@ def write_tum(path: str | Path, traj: np.ndarray) -> None:
     with ``evo.tools.file_interface.write_tum_trajectory_file``."""
     from evo.tools import file_interface
 
+    logging.getLogger("evo.tools.file_interface").setLevel(logging.WARNING)  # "saved to" per file
     file_interface.write_tum_trajectory_file(str(path), _evo_trajectory(check_traj(traj)))
 
 
