@@ -134,7 +134,7 @@ def test_bad_d3qn_checkpoint_is_a_clear_error(tmp_path: Path) -> None:
 
 
 def test_shipped_checkpoint_loads_and_acts() -> None:
-    shipped = CONF.parent / "results" / "checkpoints" / "d3qn_dopt" / "policy.pt"
+    shipped = CONF.parents[1] / "results" / "checkpoints" / "d3qn_dopt" / "policy.pt"
     if not shipped.is_file():
         pytest.skip("no shipped DDS checkpoint in this checkout")
     cfg = _cfg("env=env1", "agent=d3qn_dopt", "max_steps=20")
