@@ -31,12 +31,12 @@ from eeslam.cli.callbacks import ScoreAfterMultirun
 from eeslam.cli.compose_check import composition_error
 from eeslam.cli.processes import exit_on_sigterm, terminate_descendants
 from eeslam.errors import EeslamInputError
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import CONF_DIR as PACKAGE_CONF_DIR
 from eeslam.recording import RunBusy, is_finished, mark_failed
 from eeslam.runner import run_one
 
 log = logging.getLogger("eeslam.cli.run")
-CONF_DIR = REPO_ROOT / "conf"  # ``../../conf`` from this file
+CONF_DIR = PACKAGE_CONF_DIR  # eeslam/conf, inside the package
 
 
 class _Outcome:
@@ -48,6 +48,9 @@ class _Outcome:
 
 
 def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
+    from eeslam.recording import is_finished, mark_failed
+    from eeslam.runner import run_one
+
     outcome.started = True
     hc = HydraConfig.get()
     out_dir = Path(hc.runtime.output_dir)
@@ -77,6 +80,13 @@ def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
 
 def main() -> None:
     """Console entry point of ``eeslam-run``."""
+    if {"-h", "--help"} & set(sys.argv[1:]):
+        from eeslam.cli.run_help import help_text
+
+        sys.stdout.write(help_text(CONF_DIR))
+        return
+    from eeslam.cli.callbacks import ScoreAfterMultirun
+
     outcome = _Outcome()
 
     # the repository's conf/ (an absolute path: Hydra resolves a relative one against the

@@ -29,7 +29,7 @@ from eeslam.datasets.carmen import read_laser_log
 from eeslam.datasets.relations import read_relations
 from eeslam.errors import EeslamInputError
 from eeslam.metrics.tum import write_tum
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import CONF_DIR
 from eeslam.slam.log_runner import (
     LogRun,
     ape_vs_reference,
@@ -52,7 +52,7 @@ def build_backend(name: str, overrides: dict[str, Any] | None = None) -> Any:
     from hydra.utils import instantiate
     from omegaconf import OmegaConf
 
-    path = REPO_ROOT / "conf" / "slam" / f"{name}.yaml"
+    path = CONF_DIR / "slam" / f"{name}.yaml"
     node = OmegaConf.load(path)
     for key, value in (overrides or {}).items():  # dotted keys reach nested sections
         if OmegaConf.select(node, key, default=_MISSING) is _MISSING:

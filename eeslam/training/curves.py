@@ -4,7 +4,9 @@ episode and its window mean) and, when validation ran, the validation score and 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -32,9 +34,11 @@ def episodes(train_csv: Path, window: int = 100) -> pd.DataFrame:
     return df
 
 
-def plot_fig7(logs: dict[str, Path], out_png: Path, window: int = 100) -> Path:
+def plot_fig7(logs: dict[str, Path], out_png: Path, window: int = 100,
+              save: Callable[[Any, Path], Path] | None = None) -> Path:
     """Fig. 7 for several agents on one axis (collision rate per episode, window and
-    cumulative) above their completeness per episode (window mean); returns the path."""
+    cumulative) above their completeness per episode (window mean); returns the path.
+    ``save(fig, out_png)`` writes it instead of a plain PNG (the report's PNG + PDF)."""
     import io
 
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(6.4, 5.6), dpi=110, sharex=True)
@@ -51,6 +55,8 @@ def plot_fig7(logs: dict[str, Path], out_png: Path, window: int = 100) -> Path:
     ax.legend(fontsize=7)
     bx.legend(fontsize=7)
     fig.tight_layout()
+    if save is not None:
+        return save(fig, out_png)
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     plt.close(fig)
@@ -105,6 +111,8 @@ def plot_training_curves(train_csv: Path, eval_csv: Path, out_png: Path, label: 
         ax.set(xlabel="env step", ylabel="validation", ylim=(-0.6, 1.02))
         ax.legend(fontsize=7)
     fig.tight_layout()
+    if save is not None:
+        return save(fig, out_png)
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     plt.close(fig)

@@ -16,9 +16,9 @@ LAYERS: list[tuple[str, ...]] = [
     ("eeslam.sim",),
     ("eeslam.datasets", "eeslam.slam"),
     ("eeslam.env", "eeslam.policy"),
-    ("eeslam.agents", "baselines", "eeslam.training"),
+    ("eeslam.agents", "baselines", "eeslam.training", "eeslam.sb3"),
     ("eeslam.rollout",),
-    ("eeslam.recording", "eeslam.metrics"),
+    ("eeslam.recording", "eeslam.metrics", "eeslam.video"),
     ("eeslam.audit", "eeslam.tables", "eeslam.claims", "eeslam.report", "eeslam.figures"),
 ]
 
