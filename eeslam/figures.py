@@ -36,7 +36,7 @@ import numpy as np
 
 from eeslam.metrics.tum import read_tum
 from eeslam.recording import atomic_write_json, is_finished, read_map
-from eeslam.report.style import map_key_handles, method_colour, save_figure, use_style
+from eeslam.report.style import map_key_handles, save_figure, use_style
 from eeslam.types import OccupancyGrid
 from eeslam.world.base import World
 

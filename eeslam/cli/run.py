@@ -48,8 +48,6 @@ class _Outcome:
 
 
 def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
-    from eeslam.recording import is_finished, mark_failed
-    from eeslam.runner import run_one
 
     outcome.started = True
     hc = HydraConfig.get()
@@ -85,7 +83,6 @@ def main() -> None:
 
         sys.stdout.write(help_text(CONF_DIR))
         return
-    from eeslam.cli.callbacks import ScoreAfterMultirun
 
     outcome = _Outcome()
 

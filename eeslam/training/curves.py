@@ -111,8 +111,6 @@ def plot_training_curves(train_csv: Path, eval_csv: Path, out_png: Path, label: 
         ax.set(xlabel="env step", ylabel="validation", ylim=(-0.6, 1.02))
         ax.legend(fontsize=7)
     fig.tight_layout()
-    if save is not None:
-        return save(fig, out_png)
     buf = io.BytesIO()
     fig.savefig(buf, format="png")
     plt.close(fig)
