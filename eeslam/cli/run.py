@@ -27,13 +27,9 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
 
-from eeslam.cli.callbacks import ScoreAfterMultirun
-from eeslam.cli.compose_check import composition_error
 from eeslam.cli.processes import exit_on_sigterm, terminate_descendants
 from eeslam.errors import EeslamInputError
 from eeslam.paths import CONF_DIR as PACKAGE_CONF_DIR
-from eeslam.recording import RunBusy, is_finished, mark_failed
-from eeslam.runner import run_one
 
 log = logging.getLogger("eeslam.cli.run")
 CONF_DIR = PACKAGE_CONF_DIR  # eeslam/conf, inside the package
@@ -48,6 +44,8 @@ class _Outcome:
 
 
 def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
+    from eeslam.recording import RunBusy, is_finished, mark_failed
+    from eeslam.runner import run_one
 
     outcome.started = True
     hc = HydraConfig.get()
@@ -83,10 +81,12 @@ def main() -> None:
 
         sys.stdout.write(help_text(CONF_DIR))
         return
+    from eeslam.cli.callbacks import ScoreAfterMultirun  # also registers ${eeslam_variant:}
+    from eeslam.cli.compose_check import composition_error
 
     outcome = _Outcome()
 
-    # the repository's conf/ (an absolute path: Hydra resolves a relative one against the
+    # the package's conf/ (an absolute path: Hydra resolves a relative one against the
     # module, which fails for console scripts)
     @hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")
     def _hydra_main(cfg: DictConfig) -> dict[str, Any]:

@@ -101,7 +101,7 @@ def test_train_cli_runs_through_compose(tmp_path: Path) -> None:
     assert policy.cfg.net.hidden == 32
     # the same folder with another learning rate or world is refused, naming the keys
     for change, key in (("agent.train.ddpg.actor_lr=0.5", "actor_lr"), ("env=env2", "env.")):
-        with initialize_config_dir(config_dir=str(REPO_ROOT / "conf"), version_base="1.3"):
+        with initialize_config_dir(config_dir=str(REPO_ROOT / "eeslam" / "conf"), version_base="1.3"):
             other = compose("train", overrides=[o for o in overrides if not o.startswith(
                 change.split("=")[0] + "=")] + [change])
         with pytest.raises(EeslamInputError, match=f"{key}.*resume refused"):

@@ -14,7 +14,7 @@ from eeslam.sim.testing import box_room_world
 from eeslam.slam.oracle import OracleSlam
 from eeslam.slam.scan_information import scan_information_covariance
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+CONF = Path(__file__).resolve().parents[2] / "eeslam" / "conf"
 ANGLES = np.linspace(-np.pi, np.pi, 360, endpoint=False)
 
 

@@ -57,9 +57,9 @@ def test_cli_refuses_a_fractional_seed(tmp_path) -> None:
 ])
 def test_composition_errors_are_one_line(argv: list[str], needle: str) -> None:
     from eeslam.cli.compose_check import composition_error
-    from eeslam.paths import REPO_ROOT
+    from eeslam.paths import CONF_DIR
 
-    error = composition_error(REPO_ROOT / "conf", "config", argv)
+    error = composition_error(CONF_DIR, "config", argv)
     assert error is not None and needle in error and "\n" not in error
-    assert composition_error(REPO_ROOT / "conf", "config", ["-m", "env=env1,env2",
+    assert composition_error(CONF_DIR, "config", ["-m", "env=env1,env2",
                                                             "method=FD,MC"]) is None

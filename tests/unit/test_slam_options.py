@@ -27,7 +27,7 @@ from eeslam.slam.graph_options import (
 from eeslam.slam.local_slam import prior_weights, search_window
 from eeslam.slam.rbpf import RbpfSlam
 
-CONF = REPO_ROOT / "conf"
+CONF = REPO_ROOT / "eeslam" / "conf"
 
 
 def _yaml(name: str) -> dict:
