@@ -99,6 +99,13 @@ def read_plan(path: str | Path) -> VectorPlan:
         doc = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError, RecursionError) as exc:
         raise EeslamInputError(path, "file", f"cannot read plan JSON: {exc}") from None
+    return plan_from_doc(doc, path)
+
+
+def plan_from_doc(doc: Any, path: Path | str) -> VectorPlan:
+    """A :class:`VectorPlan` from a parsed plan document (format in the module docstring);
+    ``path`` is named in errors and recorded as the plan's source."""
+    path = Path(path)
     doc = require_mapping(doc, path, "document")
     length = as_float(require_key(doc, "length_m", path), path, "length_m", positive=True)
     width = as_float(require_key(doc, "width_m", path), path, "width_m", positive=True)
