@@ -1,6 +1,6 @@
-"""FD — frontier exploration with explore_lite's semantics (the paper's baseline [19]).
+"""FD — explore_lite + move_base (the paper's baseline [19]), TurtleBot3 Burger configuration.
 
-Loop (explore_lite ``explore.cpp`` ``makePlan`` + a ``move_base`` stand-in):
+Loop (explore_lite ``explore.cpp`` ``makePlan`` + :class:`baselines.planning.move_base.MoveBase`):
 
 1. every ``1 / planner_frequency_hz`` seconds (and when the goal is reached or unreachable)
    search frontiers on the SLAM map (:func:`baselines.planning.frontier.find_frontiers`) and take
@@ -9,8 +9,11 @@ Loop (explore_lite ``explore.cpp`` ``makePlan`` + a ``move_base`` stand-in):
 2. if the same goal has made no progress (its distance did not shrink) for
    ``progress_timeout_s`` it is blacklisted (explore_lite's ``progress_timeout``); a goal
    that has no path, or that was reached while its frontier persists, is blacklisted too;
-3. the A* path is re-planned every ``path_replan_period_s`` and followed by pure pursuit that
-   slows near obstacles;
+3. the global plan (Dijkstra/A* on the SLAM map inflated as costmap_2d, navfn's
+   ``allow_unknown``) is re-planned every ``path_replan_period_s`` and followed by move_base: the
+   DWA local planner with the Burger's limits, stop-and-rotate to the goal yaw (explore_lite
+   sends yaw 0), rotate recoveries when oscillating or stuck, abort (then blacklist) when they
+   are exhausted;
 4. when no reachable frontier remains the policy returns ``stop_reason="no_frontier"``.
 
 Only the SLAM outputs in :class:`~eeslam.policy.PolicyInput` are used, never the world's ground
@@ -26,13 +29,10 @@ import numpy as np
 
 from baselines.planning.astar import dijkstra, path_from_parents
 from baselines.planning.costmap import CostmapConfig, cost_grid, known_free, nearest_cell
-from baselines.planning.follower import (
-    FollowerConfig,
-    normalise,
-    path_cells_to_xy,
-    pure_pursuit,
-)
+from baselines.planning.dwa import DwaConfig
+from baselines.planning.follower import normalise, path_cells_to_xy
 from baselines.planning.frontier import Frontier, find_frontiers
+from baselines.planning.move_base import MoveBase, MoveBaseConfig
 from eeslam.geometry import in_bounds, world_to_cell
 from eeslam.policy import Decision, PolicyInput
 from eeslam.types import GridSpec
@@ -44,8 +44,8 @@ log = logging.getLogger(__name__)
 class FrontierExplorer:
     """explore_lite-style frontier exploration (a :class:`~eeslam.policy.Policy`).
 
-    Parameters are explore_lite's launch-file values unless noted (docs/ASSUMPTIONS.md,
-    "Baselines"); ``lethal_radius_m`` and the follower's values are ours.
+    Parameters are explore_lite's launch-file values and TurtleBot3's move_base files unless
+    noted (docs/ASSUMPTIONS.md, "FD = explore_lite + move_base").
     """
 
     name = "frontier"
@@ -55,35 +55,38 @@ class FrontierExplorer:
         potential_scale: float = 3.0,
         gain_scale: float = 1.0,
         min_frontier_size_m: float = 0.75,
-        distance_times_resolution: bool = False,
         planner_frequency_hz: float = 0.33,
         path_replan_period_s: float = 1.0,
         progress_timeout_s: float = 30.0,
         blacklist_radius_m: float = 0.25,
         goal_snap_m: float = 0.5,
         initial_spin_s: float = 12.0,
+        goal_yaw_rad: float = 0.0,
         costmap: dict[str, Any] | None = None,
-        follower: dict[str, Any] | None = None,
+        move_base: dict[str, Any] | None = None,
+        dwa: dict[str, Any] | None = None,
     ) -> None:
         self.potential_scale = float(potential_scale)
         self.gain_scale = float(gain_scale)
         self.min_frontier_size_m = float(min_frontier_size_m)
-        self.distance_times_resolution = bool(distance_times_resolution)
         self.planner_period_s = 1.0 / max(float(planner_frequency_hz), 1e-6)
         self.path_replan_period_s = float(path_replan_period_s)
         self.progress_timeout_s = float(progress_timeout_s)
         self.blacklist_radius_m = float(blacklist_radius_m)
         self.goal_snap_m = float(goal_snap_m)
         self.initial_spin_s = float(initial_spin_s)
+        self.goal_yaw_rad = float(goal_yaw_rad)
         self.costmap_cfg = CostmapConfig(**dict(costmap or {}))
-        self.follower_cfg = FollowerConfig(**dict(follower or {}))
+        self.move_base_cfg = MoveBaseConfig(**dict(move_base or {}),
+                                            dwa=DwaConfig(**dict(dwa or {})))
         self._clear()
 
     def _clear(self) -> None:
         self.blacklist: list[tuple[float, float]] = []
         self.goal_xy: tuple[float, float] | None = None
         self.path_xy: np.ndarray | None = None
-        self.progress = 0
+        self.move_base = MoveBase(self.move_base_cfg)
+        self.t_s = 0.0
         self.last_select_t = -np.inf
         self.last_path_t = -np.inf
         self.last_progress_t = 0.0
@@ -134,7 +137,6 @@ class FrontierExplorer:
             self.potential_scale,
             self.gain_scale,
             self.min_frontier_size_m,
-            self.distance_times_resolution,
         )
         cost = cost_grid(occ, spec.resolution_m, self.costmap_cfg)
         start = self._start_cell(cost, spec, xy)
@@ -164,7 +166,8 @@ class FrontierExplorer:
             if not same:
                 self.n_goals += 1
             self.goal_xy = f.centroid_xy_m
-            self._set_path(path_from_parents(parent, cell, spec.nx), spec, xy, goal_xy)
+            self._set_path(path_from_parents(parent, cell, spec.nx), spec, xy, goal_xy,
+                           new_goal=not same)
             self.last_select_t = inp.t_s
             self.last_path_t = inp.t_s
             return True
@@ -179,11 +182,16 @@ class FrontierExplorer:
         return nearest_cell(np.isfinite(cost), int(r[0]), int(c[0]))
 
     def _set_path(
-        self, cells: np.ndarray, spec: GridSpec, xy: tuple[float, float], goal_xy: np.ndarray
+        self, cells: np.ndarray, spec: GridSpec, xy: tuple[float, float], goal_xy: np.ndarray,
+        new_goal: bool = False,
     ) -> None:
         pts = path_cells_to_xy(spec, cells) if cells.shape[0] else np.zeros((0, 2))
+        was_none = self.path_xy is None
         self.path_xy = np.vstack([np.asarray(xy)[None, :], pts, goal_xy[None, :]])
-        self.progress = 0
+        if new_goal or was_none:
+            self.move_base.set_goal(self.path_xy, self.goal_yaw_rad, self.t_s, xy)
+        else:
+            self.move_base.update_path(self.path_xy)
 
     def _replan_path(self, inp: PolicyInput) -> bool:
         """Re-plan to the current goal on the current map; ``False`` when it became unreachable."""
@@ -212,6 +220,7 @@ class FrontierExplorer:
     def act(self, inp: PolicyInput) -> Decision:
         """One control step: (re)select a frontier, (re)plan, follow the path."""
         occ = inp.occupancy.data
+        self.t_s = inp.t_s
         if not known_free(occ).any():
             return self._spin(inp)
         due = inp.t_s - self.last_select_t >= self.planner_period_s
@@ -223,21 +232,16 @@ class FrontierExplorer:
             if not self._select_goal(inp):
                 return self._stop()
         assert self.path_xy is not None
-        cmd = pure_pursuit(
-            self.path_xy,
-            inp.pose_est,
-            self.progress,
-            self.follower_cfg,
-            inp.v_max_m_s,
-            inp.w_max_rad_s,
-            _min_range(inp),
-        )
-        self.progress = cmd.progress
-        if cmd.arrived:
-            self._blacklist_goal()  # reached, yet the frontier persists next time: do not return
+        v_now = float(inp.prev_action[0]) * inp.v_max_m_s
+        w_now = float(inp.prev_action[1]) * inp.w_max_rad_s
+        step = self.move_base.step(inp.pose_est, v_now, w_now, occ, inp.occupancy.spec,
+                                   inp.t_s, inp.dt_s)
+        if step.status != "active":
+            # reached while its frontier persists, or aborted by move_base: never return to it
+            self._blacklist_goal()
             self.path_xy = None
             self.last_select_t = -np.inf
-        return Decision(normalise(cmd.v_m_s, cmd.w_rad_s, inp.v_max_m_s, inp.w_max_rad_s))
+        return Decision(normalise(step.v_m_s, step.w_rad_s, inp.v_max_m_s, inp.w_max_rad_s))
 
     def _blacklist_goal(self) -> None:
         if self.goal_xy is not None and not self._blacklisted(self.goal_xy):
@@ -252,9 +256,3 @@ class FrontierExplorer:
 
     def _stop(self) -> Decision:
         return Decision(np.zeros(2, dtype=np.float32), stop_reason="no_frontier")
-
-
-def _min_range(inp: PolicyInput) -> float:
-    r = np.asarray(inp.scan.ranges_m)
-    ok = np.isfinite(r) & (r >= inp.scan.range_min_m)
-    return float(r[ok].min()) if ok.any() else float("inf")

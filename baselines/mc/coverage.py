@@ -38,6 +38,7 @@ class CoverageConfig:
     min_gain_cells: int = 4
     max_viewpoints: int = 200
     two_opt_rounds: int = 50
+    return_to_start: bool = True   # closed tour; False: the route ends at its last viewpoint
 
 
 def visible_cells(
@@ -156,7 +157,7 @@ def plan_route(
     start_cell: tuple[int, int],
     cfg: CoverageConfig,
 ) -> tuple[np.ndarray, np.ndarray, float]:
-    """Closed coverage route from ``start_cell``.
+    """Coverage route from ``start_cell``: closed, or open when ``cfg.return_to_start`` is off.
 
     Parameters
     ----------
@@ -198,9 +199,11 @@ def plan_route(
         d, p = dijkstra(cost, (int(cand[i, 0]), int(cand[i, 1])))
         parents.append(p)
         dmat[a] = d[cand[nodes, 0], cand[nodes, 1]]
-    order = tour_order(dmat, cfg.two_opt_rounds)
+    # an open tour is the closed tour over distances in which returning to the start is free
+    tour_dist = dmat if cfg.return_to_start else np.where(np.arange(len(nodes)) == 0, 0.0, dmat)
+    order = tour_order(tour_dist, cfg.two_opt_rounds)
     legs = [np.array([start_cell], dtype=np.int64)]
-    closed = list(order) + [0]
+    closed = list(order) + ([0] if cfg.return_to_start else [])
     for a, b in zip(closed[:-1], closed[1:]):
         goal = (int(cand[nodes[b], 0]), int(cand[nodes[b], 1]))
         leg = path_from_parents(parents[a], goal, spec.nx)

@@ -5,8 +5,9 @@ enhance the mapping accuracy through closed-loop detection". We script that oper
 :meth:`ManualControlPolicy.reset` it plans a closed coverage route from the ground-truth floor plan
 (:func:`baselines.mc.coverage.plan_route`: every explorable cell within ``view_range_m`` of a
 viewpoint, viewpoints in a 2-opt tour, joined by A* on the inflated map), then drives the route
-``n_laps`` times (default 2: the second lap closes loops) at a constant ``speed_m_s`` (default
-0.1 m/s) with pure pursuit, and stops with ``stop_reason="route_done"``. No route is hand-written:
+``n_laps`` times at a constant ``speed_m_s`` (defaults: one open lap at 0.09 m/s, the paper's
+operator's mean speed; docs/ASSUMPTIONS.md "MC: speed and laps") with pure pursuit, and stops
+with ``stop_reason="route_done"``. No route is hand-written:
 any :class:`~eeslam.world.base.World` works. The phase stays ``"explore"`` throughout.
 
 The operator steers by where the robot really is in the building, not by the SLAM estimate
@@ -53,8 +54,8 @@ class ManualControlPolicy:
 
     def __init__(
         self,
-        speed_m_s: float = 0.1,
-        n_laps: int = 2,
+        speed_m_s: float = 0.09,
+        n_laps: int = 1,
         costmap: dict[str, Any] | None = None,
         coverage: dict[str, Any] | None = None,
         follower: dict[str, Any] | None = None,
@@ -63,6 +64,9 @@ class ManualControlPolicy:
     ) -> None:
         if speed_m_s <= 0.0 or n_laps < 1:
             raise EeslamInputError(None, "agent.speed_m_s/n_laps", "must be > 0 and >= 1")
+        if n_laps > 1 and not dict(coverage or {}).get("return_to_start", True):
+            raise EeslamInputError(None, "agent.coverage.return_to_start",
+                                   "must be true when n_laps > 1 (a lap must end at the start)")
         if localisation not in ("known_map", "slam"):
             raise EeslamInputError(None, "agent.localisation", "must be 'known_map' or 'slam'")
         self.localisation = localisation

@@ -7,10 +7,11 @@
   labelling instead of a queue: the free component of the start cell, then the 8-connected
   components of the frontier mask that have a cell 4-adjacent to it.
 * Groups shorter than ``min_frontier_size_m`` (cells × resolution) are dropped.
-* ``cost = potential_scale * min_distance_m - gain_scale * size_m`` where ``min_distance_m`` is
-  the Euclidean distance from the robot to the group's nearest cell. explore_lite multiplies the
-  distance, already in metres, by the resolution once more; ``distance_times_resolution=True``
-  reproduces that quirk (docs/ASSUMPTIONS.md, "Baselines").
+* the ranking is explore_lite's ``frontierCost`` exactly (:func:`frontier_cost`):
+  ``potential_scale * min_distance_m * resolution - gain_scale * size_cells * resolution``, with
+  ``min_distance_m`` the Euclidean distance (m) from the robot to the group's nearest cell. The
+  distance is already in metres and is multiplied by the resolution once more, so the frontier
+  size dominates (docs/ASSUMPTIONS.md, "FD = explore_lite + move_base").
 
 Grids follow :mod:`eeslam.types` (row = y, ROS -1/0/100).
 """
@@ -66,6 +67,17 @@ def dilate4(mask: np.ndarray) -> np.ndarray:
     return out
 
 
+def frontier_cost(min_distance_m: float, size_cells: int, resolution_m: float,
+                  potential_scale: float = 3.0, gain_scale: float = 1.0) -> float:
+    """explore_lite's ``FrontierSearch::frontierCost`` (``frontier_search.cpp``).
+
+    >>> round(frontier_cost(2.0, 20, 0.05), 6)  # 3 * 2.0 * 0.05 - 1 * 20 * 0.05
+    -0.7
+    """
+    return (potential_scale * min_distance_m * resolution_m
+            - gain_scale * size_cells * resolution_m)
+
+
 def find_frontiers(
     occupancy: np.ndarray,
     spec: GridSpec,
@@ -73,7 +85,6 @@ def find_frontiers(
     potential_scale: float = 3.0,
     gain_scale: float = 1.0,
     min_frontier_size_m: float = 0.75,
-    distance_times_resolution: bool = False,
 ) -> list[Frontier]:
     """All frontiers reachable through free space from the robot, cheapest first.
 
@@ -87,8 +98,6 @@ def find_frontiers(
         Robot position in the map frame (m).
     potential_scale, gain_scale, min_frontier_size_m
         explore_lite's parameters (launch-file defaults 3.0, 1.0, 0.75 m).
-    distance_times_resolution
-        Reproduce explore_lite's extra ``* resolution`` on the distance term.
 
     Returns
     -------
@@ -129,7 +138,6 @@ def find_frontiers(
         if size_m < min_frontier_size_m:
             continue
         k = idx[int(np.argmin(dist[idx]))]
-        d = float(dist[k]) * (res if distance_times_resolution else 1.0)
         out.append(
             Frontier(
                 cells=np.stack([rows[idx], cols[idx]], axis=1),
@@ -138,7 +146,7 @@ def find_frontiers(
                 centroid_xy_m=(float(xs[idx].mean()), float(ys[idx].mean())),
                 nearest_xy_m=(float(xs[k]), float(ys[k])),
                 min_distance_m=float(dist[k]),
-                cost=potential_scale * d - gain_scale * size_m,
+                cost=frontier_cost(float(dist[k]), size, res, potential_scale, gain_scale),
             )
         )
     out.sort(key=lambda f: f.cost)

@@ -46,7 +46,7 @@ def test_find_frontiers_size_distance_and_min_size() -> None:
     assert f.size_m == pytest.approx(1.1)
     # nearest frontier cell is (row 8, col 15): centre (1.55, 0.85)
     assert f.min_distance_m == pytest.approx(np.hypot(1.0, 0.3))
-    assert f.cost == pytest.approx(3.0 * np.hypot(1.0, 0.3) - 1.1)
+    assert f.cost == pytest.approx(3.0 * np.hypot(1.0, 0.3) * 0.1 - 1.1)
     assert find_frontiers(g, SPEC, (0.55, 0.55), min_frontier_size_m=1.2) == []
 
 
@@ -70,12 +70,13 @@ def test_frontiers_are_ranked_by_cost() -> None:
     g[25, 8:16] = 0  # near gap, 8 cells
     g[25, 30:50] = 0  # far gap, 20 cells
     fr = find_frontiers(g, spec, (1.2, 2.0), min_frontier_size_m=0.1)
-    assert [f.size for f in fr] == [8, 20]  # the near gap wins with potential 3, gain 1 ...
-    assert fr[0].cost == pytest.approx(3.0 * np.hypot(0.05, 0.65) - 0.8)
-    assert fr[1].cost == pytest.approx(3.0 * np.hypot(1.85, 0.65) - 2.0)
-    big = find_frontiers(g, spec, (1.2, 2.0), potential_scale=3.0, gain_scale=10.0,
-                         min_frontier_size_m=0.1)
-    assert [f.size for f in big] == [20, 8]  # ... the large one when the gain dominates
+    # explore_lite's frontierCost: 3 * d * res - 1 * size * res: the size dominates ...
+    assert [f.size for f in fr] == [20, 8]
+    assert fr[0].cost == pytest.approx(3.0 * np.hypot(1.85, 0.65) * 0.1 - 20 * 0.1)
+    assert fr[1].cost == pytest.approx(3.0 * np.hypot(0.05, 0.65) * 0.1 - 8 * 0.1)
+    near = find_frontiers(g, spec, (1.2, 2.0), potential_scale=3.0, gain_scale=0.1,
+                          min_frontier_size_m=0.1)
+    assert [f.size for f in near] == [8, 20]  # ... the near one wins when the gain is small
     assert [f.cost for f in fr] == sorted(f.cost for f in fr)
     ring = np.full((20, 60), -1, dtype=np.int8)
     ring[5:15, 5:55] = 0
