@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
@@ -57,3 +58,12 @@ def test_plot_world_writes_a_png(tmp_path: Path) -> None:
 def test_shipped_figures_exist() -> None:
     for name in ("env1", "env2", "env3"):
         assert (REPO_ROOT / "docs" / "figures" / f"{name}.png").stat().st_size > 5000
+
+
+@pytest.mark.parametrize("name", ["env1_v1", "env2_v1", "env3_v1"])
+def test_first_layouts_stay_loadable_by_name(name: str) -> None:
+    """Issue #18 re-laid out Env-1/2/3; the first layouts remain `env=envK_v1`."""
+    world = build_world(OmegaConf.load(CONF / "env" / f"{name}.yaml"))
+    current = build_world(OmegaConf.load(CONF / "env" / f"{name[:4]}.yaml"))
+    assert world.name == name and world.area_m2 == current.area_m2
+    assert world.spec == current.spec and not np.array_equal(world.occupied, current.occupied)

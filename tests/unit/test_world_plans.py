@@ -59,15 +59,17 @@ def test_walls_watertight(name: str, res: float) -> None:
     length, width = DIMS[name]
     assert x.min() > 0.0 and y.min() > 0.0
     assert x.max() < length and y.max() < width
-    # free interior area close to the plan's interior minus obstacles
-    assert reach.sum() * res**2 == pytest.approx(length * width, rel=0.15)
+    # free interior area close to the plan's interior minus obstacles (coarse cells widen the
+    # 0.1 m inner walls of Env-1's 0.9 m lanes to 0.23 m)
+    assert reach.sum() * res**2 == pytest.approx(length * width, rel=0.15 if res <= 0.1 else 0.3)
 
 
 def test_env3_rooms_connected_through_doorways_for_an_inflated_robot() -> None:
     world = plan_world("env3")
     inflated = clearance_m(world.occupied, world.spec) >= 0.105 + 0.15
     labels, _ = ndimage.label(inflated, structure=ndimage.generate_binary_structure(2, 1))
-    room_centres = [(2.5, 2.5), (7.5, 3.0), (12.5, 2.5), (4.5, 7.0), (12.0, 8.5), (7.0, 4.5)]
+    room_centres = [(2.0, 2.6), (5.6, 2.8), (8.2, 1.8), (12.3, 2.8),  # south rooms
+                    (2.5, 6.5), (7.5, 6.3), (12.0, 6.3), (7.0, 4.5)]  # north rooms, corridor
     ids = set()
     for x, y in room_centres:
         r, c = world_to_cell(world.spec, np.array([x]), np.array([y]))
@@ -110,7 +112,7 @@ def test_explorable_mask_counts_the_interior() -> None:
     mask = explorable_mask(world)
     free = mask & ~world.occupied
     area = free.sum() * world.spec.resolution_m**2
-    obstacles = 0.8 * 0.8 + np.pi * 0.15**2
+    obstacles = 2 * 0.5 * 0.5 + 3 * 4.45 * 0.1  # two cabinets, three partitions
     assert area == pytest.approx(22.0 - obstacles, abs=0.1)
 
 
