@@ -235,7 +235,7 @@ class FrontierExplorer:
         v_now = float(inp.prev_action[0]) * inp.v_max_m_s
         w_now = float(inp.prev_action[1]) * inp.w_max_rad_s
         step = self.move_base.step(inp.pose_est, v_now, w_now, occ, inp.occupancy.spec,
-                                   inp.t_s, inp.dt_s)
+                                   inp.t_s, inp.dt_s, inp.scan)
         if step.status != "active":
             # reached while its frontier persists, or aborted by move_base: never return to it
             self._blacklist_goal()

@@ -5,7 +5,7 @@ enhance the mapping accuracy through closed-loop detection". We script that oper
 :meth:`ManualControlPolicy.reset` it plans a closed coverage route from the ground-truth floor plan
 (:func:`baselines.mc.coverage.plan_route`: every explorable cell within ``view_range_m`` of a
 viewpoint, viewpoints in a 2-opt tour, joined by A* on the inflated map), then drives the route
-``n_laps`` times at a constant ``speed_m_s`` (defaults: one open lap at 0.09 m/s, the paper's
+``n_laps`` times at a constant ``speed_m_s`` (defaults: one closed lap at 0.09 m/s, the paper's
 operator's mean speed; docs/ASSUMPTIONS.md "MC: speed and laps") with pure pursuit, and stops
 with ``stop_reason="route_done"``. No route is hand-written:
 any :class:`~eeslam.world.base.World` works. The phase stays ``"explore"`` throughout.

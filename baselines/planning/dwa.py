@@ -8,7 +8,8 @@ One control step (:func:`dwa_command`), with the TurtleBot3 Burger's move_base c
    ``[min_vel_x, max_vel_x]`` and ``omega`` in ``[w_now - acc_lim_theta dt, ...]`` clipped to
    ``+-max_vel_theta``, sampled on a ``vx_samples x vth_samples`` lattice. As in
    ``SimpleTrajectoryGenerator``, a sample slower than ``min_vel_trans`` that also turns slower
-   than ``min_vel_theta`` is not a trajectory (the robot either drives or turns decisively).
+   than ``min_vel_theta`` is not a trajectory (the robot either drives or turns decisively),
+   except the window's fastest turn, so that the robot can spin up from standstill.
 2. **Roll-out**: each sample is driven at constant ``(v, omega)`` for ``sim_time_s``
    (unicycle, closed form) at ``n_sim_points`` poses.
 3. **Scoring** (``DWAPlanner::updatePlanAndLocalCosts`` weights, half scales while the robot is
@@ -18,7 +19,10 @@ One control step (:func:`dwa_command`), with the TurtleBot3 Burger's move_base c
             + 0.5 goal_distance_bias   * d_goal(end)      + 0.5 goal_distance_bias * d_goal(nose)
             + occdist_scale * max over the trajectory of costmap_cost(cell)
 
-   with distances in metres (ROS: cells x resolution), ``nose`` the point
+   with distances in metres (ROS: cells x resolution; ours: within ``forward_point_distance_m``
+   of the goal ``d_goal`` and ``d_path`` are taken at the trajectory's closest approach to the
+   goal, not its end, or ``min_vel_trans``
+   makes every forward arc overshoot and the robot turns on the spot), ``nose`` the point
    ``forward_point_distance_m`` ahead of the end pose, ``d_path`` the Euclidean distance to the
    global path inside the local window and ``d_goal`` to the local goal (the last path point in
    the window). ``costmap_cost`` is costmap_2d's inflation
@@ -29,9 +33,10 @@ One control step (:func:`dwa_command`), with the TurtleBot3 Burger's move_base c
    (move_base then counts towards its recovery, :mod:`baselines.planning.move_base`).
 
 Differences from ROS, all documented in docs/ASSUMPTIONS.md "FD = explore_lite + move_base":
-distances are Euclidean (ROS walks a BFS over the local costmap), the local costmap is the SLAM
-map around the robot (unknown = free, as TB3's ``track_unknown_space: false``), and reversing
-is off (the env's action ``v`` is in ``[0, v_max]``).
+distances are Euclidean (ROS walks a BFS over the local costmap), the local costmap is the
+current scan's end points around the robot (:func:`scan_local_map`, TB3's obstacle layer on
+``/scan``; :func:`local_map` builds it from a SLAM map instead), and reversing is off (the env's
+action ``v`` is in ``[0, v_max]``).
 """
 
 from __future__ import annotations
@@ -42,7 +47,7 @@ import numpy as np
 from scipy import ndimage
 
 from eeslam.geometry import world_to_cell
-from eeslam.types import GridSpec, Pose2D
+from eeslam.types import GridSpec, Pose2D, Scan
 
 
 @dataclass(frozen=True)
@@ -67,7 +72,7 @@ class DwaConfig:
     xy_goal_tolerance_m: float = 0.05
     yaw_goal_tolerance_rad: float = 0.17
     inscribed_radius_m: float = 0.105     # Burger footprint half width
-    footprint_padding_m: float = 0.05     # costmap_2d default 0.01 + a cell for the raster
+    footprint_padding_m: float = 0.1      # ours: DWA stays out of the planner's lethal band
     inflation_radius_m: float = 1.0       # TB3 costmap_common_params_burger.yaml
     cost_scaling: float = 3.0
     local_window_m: float = 1.5           # half side of the 3 m x 3 m rolling local costmap
@@ -113,6 +118,28 @@ def local_map(occupancy: np.ndarray, spec: GridSpec, xy_m: tuple[float, float],
     return LocalMap(dist_m=np.asarray(dist, dtype=np.float64), spec=wspec)
 
 
+def scan_local_map(scan: Scan, pose: Pose2D, resolution_m: float, half_m: float) -> LocalMap:
+    """Obstacle distances in the ``2 half_m`` square around the robot from the current scan's
+    end points (TurtleBot3's local costmap: an obstacle layer on ``/scan``), placed with the
+    pose estimate: robot-relative geometry is exact whatever the SLAM error."""
+    pad = int(np.ceil(half_m / resolution_m)) + 2
+    size = 2 * pad + 1
+    ox = pose.x_m - (pad + 0.5) * resolution_m
+    oy = pose.y_m - (pad + 0.5) * resolution_m
+    wspec = GridSpec(resolution_m=resolution_m, origin_x_m=ox, origin_y_m=oy, nx=size, ny=size)
+    r = np.asarray(scan.ranges_m, dtype=np.float64)
+    ok = np.isfinite(r) & (r >= scan.range_min_m) & (r <= scan.range_max_m)
+    a = scan.angles_rad[ok] + pose.yaw_rad
+    px, py = pose.x_m + r[ok] * np.cos(a), pose.y_m + r[ok] * np.sin(a)
+    rows, cols = world_to_cell(wspec, px, py)
+    inside = (rows >= 0) & (rows < size) & (cols >= 0) & (cols < size)
+    occ = np.zeros((size, size), dtype=bool)
+    occ[rows[inside], cols[inside]] = True
+    dist = (ndimage.distance_transform_edt(~occ) * resolution_m if occ.any()
+            else np.full(occ.shape, np.inf))
+    return LocalMap(dist_m=np.asarray(dist, dtype=np.float64), spec=wspec)
+
+
 def inflation_cost(dist_m: np.ndarray, cfg: DwaConfig) -> np.ndarray:
     """costmap_2d cell cost (0..254) from the obstacle distance: 254 lethal, 253 inscribed,
     ``252 exp(-cost_scaling (d - r_in))`` up to the inflation radius, 0 beyond."""
@@ -140,7 +167,11 @@ def dynamic_window(v_now: float, w_now: float, dt_s: float,
                              np.clip(0.0, w_lo, w_hi)))
     v, w = np.meshgrid(vs, ws, indexing="ij")
     v, w = v.ravel(), w.ravel()
-    ok = (v + 1e-4 >= cfg.min_vel_trans) | (np.abs(w) + 1e-4 >= cfg.min_vel_theta)
+    # ours: a turn as fast as the window allows also counts, so that the robot can spin up from
+    # standstill towards min_vel_theta (ROS escapes by reversing; the env has no reverse)
+    spin_up = np.abs(w) >= max(abs(w_lo), abs(w_hi)) - 1e-9
+    ok = ((v + 1e-4 >= cfg.min_vel_trans) | (np.abs(w) + 1e-4 >= cfg.min_vel_theta)
+          | (spin_up & (np.abs(w) > 1e-6)))
     return v[ok], w[ok]
 
 
@@ -228,6 +259,12 @@ def dwa_command(pose: Pose2D, v_now: float, w_now: float, path_xy_m: np.ndarray,
     near_goal = np.hypot(pose.x_m - path_xy_m[-1, 0], pose.y_m - path_xy_m[-1, 1]) \
         <= cfg.forward_point_distance_m
     align = 0.0 if near_goal else 0.5
+    if near_goal:  # ours: the closest approach counts, so a pass over the goal beats a spin
+        gap = np.hypot(x - goal[0], y - goal[1])
+        k_min = np.argmin(gap, axis=1)
+        rows = np.arange(gap.shape[0])
+        d_goal = gap[rows, k_min]
+        d_path = _lookup(d_path_field, win, x[rows, k_min], y[rows, k_min], far)
     cost = (0.5 * cfg.path_distance_bias * d_path + align * cfg.path_distance_bias * d_path_nose
             + 0.5 * cfg.goal_distance_bias * d_goal
             + align * cfg.goal_distance_bias * d_goal_nose

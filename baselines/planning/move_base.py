@@ -3,7 +3,8 @@
 State machine of ROS ``move_base`` (``move_base.cpp``) with the TurtleBot3 ``move_base_params``:
 
 * **CONTROLLING**: the global plan (from the caller's planner on the inflated costmap) is
-  followed by :func:`baselines.planning.dwa.dwa_command`. Within ``xy_goal_tolerance_m`` of the
+  followed by :func:`baselines.planning.dwa.dwa_command` on the local costmap of the current
+  scan (or of the SLAM map when no scan is given). Within ``xy_goal_tolerance_m`` of the
   goal the robot stops and turns in place to the goal yaw (DWA's latched stop-and-rotate); within
   ``yaw_goal_tolerance_rad`` the goal is *reached*.
 * **Oscillation / no valid command**: if the robot has not moved ``oscillation_distance_m`` for
@@ -22,10 +23,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from baselines.planning.dwa import DwaConfig, dwa_command, local_map, rotate_command
+from baselines.planning.dwa import (
+    DwaConfig,
+    dwa_command,
+    local_map,
+    rotate_command,
+    scan_local_map,
+)
 from baselines.planning.follower import advance_progress
 from eeslam.geometry import wrap_angle
-from eeslam.types import GridSpec, Pose2D
+from eeslam.types import GridSpec, Pose2D, Scan
 
 
 @dataclass(frozen=True)
@@ -83,10 +90,10 @@ class MoveBase:
         self.progress = 0
 
     def step(self, pose: Pose2D, v_now: float, w_now: float, occupancy: np.ndarray,
-             spec: GridSpec, t_s: float, dt_s: float) -> MoveBaseStep:
+             spec: GridSpec, t_s: float, dt_s: float, scan: Scan | None = None) -> MoveBaseStep:
         """One control period; the command is always within the acceleration window around
         ``(v_now, w_now)`` (a stop decelerates at the limits, as the base controller does)."""
-        out = self._step(pose, v_now, w_now, occupancy, spec, t_s, dt_s)
+        out = self._step(pose, v_now, w_now, occupancy, spec, t_s, dt_s, scan)
         dwa = self.cfg.dwa
         dv, dw = dwa.acc_lim_x * dt_s, dwa.acc_lim_theta * dt_s
         v = float(np.clip(out.v_m_s, max(v_now - dv, dwa.min_vel_x),
@@ -96,7 +103,7 @@ class MoveBase:
         return MoveBaseStep(v, w, out.status, out.mode)
 
     def _step(self, pose: Pose2D, v_now: float, w_now: float, occupancy: np.ndarray,
-              spec: GridSpec, t_s: float, dt_s: float) -> MoveBaseStep:
+              spec: GridSpec, t_s: float, dt_s: float, scan: Scan | None) -> MoveBaseStep:
         cfg, dwa = self.cfg, self.cfg.dwa
         xy = (pose.x_m, pose.y_m)
         if self.mode == "recovery":
@@ -118,8 +125,9 @@ class MoveBase:
         self.progress = advance_progress(self.path_xy, np.array(xy), self.progress,
                                          cfg.search_window)
         ahead = np.vstack([np.array(xy)[None, :], self.path_xy[self.progress + 1:]])
-        local = local_map(occupancy, spec, xy, dwa.local_window_m + dwa.sim_time_s
-                          * dwa.max_vel_x)
+        half = dwa.local_window_m + dwa.sim_time_s * dwa.max_vel_x
+        local = (scan_local_map(scan, pose, spec.resolution_m, half) if scan is not None
+                 else local_map(occupancy, spec, xy, half))
         cmd = dwa_command(pose, v_now, w_now, ahead, local, dt_s, dwa)
         if cmd.valid:
             self.last_valid_t = t_s

@@ -49,7 +49,7 @@ dwa:                               # turtlebot3_navigation/param/dwa_local_plann
   xy_goal_tolerance_m: 0.05
   yaw_goal_tolerance_rad: 0.17
   inscribed_radius_m: 0.105
-  footprint_padding_m: 0.05        # costmap_2d default 0.01 + one raster cell (ours)
+  footprint_padding_m: 0.1         # ours: keeps DWA out of the global planner's 0.2 m lethal band
   inflation_radius_m: 1.0          # costmap_common_params_burger.yaml
   cost_scaling: 3.0
   local_window_m: 1.5              # 3 m x 3 m rolling local costmap

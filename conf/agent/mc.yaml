@@ -1,12 +1,12 @@
 # MC: scripted manual control (baselines.mc.policy.ManualControlPolicy; docs/ASSUMPTIONS.md "Baselines").
 # Plans a coverage route from the ground-truth plan and drives it n_laps times at a constant speed.
 # Defaults from the paper's own operator (Table 4: 0.109 / 0.097 / 0.066 m/s, mean 0.09 m/s;
-# 1.14 / 0.50 / 0.72 m of path per m^2): one open lap (docs/ASSUMPTIONS.md "MC: speed and laps").
+# 1.14 / 0.50 / 0.72 m of path per m^2): one closed lap (docs/ASSUMPTIONS.md "MC: speed and laps").
 _target_: baselines.mc.policy.ManualControlPolicy
 name: mc
 method: MC
 speed_m_s: 0.09                # "low and constant speed" (paper §4.2): the operator's mean speed
-n_laps: 1                      # v1: 2 (a second lap for loop closure); 2 needs return_to_start
+n_laps: 1                      # v1: 2 (a second lap); one closed lap keeps the reference map
 costmap:
   lethal_radius_m: 0.2         # robot radius 0.105 m + clearance
   inflation_radius_m: 0.6
@@ -21,7 +21,7 @@ coverage:
   min_gain_cells: 4
   max_viewpoints: 200
   two_opt_rounds: 50
-  return_to_start: false       # the operator stops at the last viewpoint (v1: true, closed tour)
+  return_to_start: true        # a closed lap: its return closes a loop (false: open, shorter; see docs)
 follower:
   lookahead_m: 0.25
   turn_in_place_rad: 0.7

@@ -16,7 +16,16 @@ defaults:
 
 experiment_name: paper
 reference_method: MC
+
+# --- Run protocol (issue #18; docs/ASSUMPTIONS.md "Run protocol") ---------------------------
+# An episode ends at the first of: a collision (sim.collision_rule), the method's own stop rule
+# (MC `route_done`: the end of its one coverage lap; FD `no_frontier`: no reachable frontier
+# left that is not blacklisted; Ours `exploit_done`: 95 % completeness starts exploitation, which
+# ends at 99 % or after 1,000 exploitation steps; DDS: the rule of issue #16), or `max_steps`.
+# Time is simulated time: steps x sim.dt_s (0.2 s), never wall-clock.
 max_steps: 9000           # 1800 s simulated: above every Table 4 time (max 1489 s, MC in Env-3)
+map_done_threshold: null  # no completeness cut-off imposed from outside the methods
+# ---------------------------------------------------------------------------------------------
 
 hydra:
   sweeper:

@@ -73,9 +73,11 @@ def test_dwa_commands_respect_the_burger_limits() -> None:
         assert abs(cmd.w_rad_s) <= BURGER.max_vel_theta + 1e-9
         assert abs(cmd.v_m_s - v0) <= BURGER.acc_lim_x * DT + 1e-9
         assert abs(cmd.w_rad_s - w0) <= BURGER.acc_lim_theta * DT + 1e-9
-        # drive or turn decisively (SimpleTrajectoryGenerator's min_vel_trans / min_vel_theta)
+        # drive or turn decisively (SimpleTrajectoryGenerator's min_vel_trans / min_vel_theta),
+        # or spin up as fast as the window allows
+        w_edge = min(abs(w0) + BURGER.acc_lim_theta * DT, BURGER.max_vel_theta)
         assert (cmd.v_m_s >= BURGER.min_vel_trans - 1e-4
-                or abs(cmd.w_rad_s) >= BURGER.min_vel_theta - 1e-4)
+                or abs(cmd.w_rad_s) >= min(BURGER.min_vel_theta, w_edge) - 1e-4)
 
 
 def test_dynamic_window_is_the_acceleration_box() -> None:

@@ -59,9 +59,11 @@ def test_walls_watertight(name: str, res: float) -> None:
     length, width = DIMS[name]
     assert x.min() > 0.0 and y.min() > 0.0
     assert x.max() < length and y.max() < width
-    # free interior area close to the plan's interior minus obstacles (coarse cells widen the
-    # 0.1 m inner walls of Env-1's 0.9 m lanes to 0.23 m)
-    assert reach.sum() * res**2 == pytest.approx(length * width, rel=0.15 if res <= 0.1 else 0.3)
+    # free interior area close to the one at 0.05 m (coarse cells widen walls and furniture)
+    fine = plan_world(name)
+    fine_area = _component8(~fine.occupied, *_start_cell(fine)).sum() * 0.05**2
+    assert fine_area == pytest.approx(length * width, rel=0.2)
+    assert reach.sum() * res**2 == pytest.approx(fine_area, rel=0.15 if res <= 0.1 else 0.35)
 
 
 def test_env3_rooms_connected_through_doorways_for_an_inflated_robot() -> None:
@@ -103,7 +105,7 @@ def test_faces_and_raster_agree(name: str) -> None:
     c = np.clip(c, 0, spec.nx - 1)
     assert near[r, c].all()
     # the wall faces sit on grid lines at 0.05 m: the raster is exact (inner face x = 0)
-    r0, c0 = world_to_cell(spec, np.array([0.025, -0.025]), np.array([2.0, 2.0]))
+    r0, c0 = world_to_cell(spec, np.array([0.025, -0.025]), np.array([1.0, 1.0]))
     assert not world.occupied[r0[0], c0[0]] and world.occupied[r0[1], c0[1]]
 
 
@@ -112,7 +114,8 @@ def test_explorable_mask_counts_the_interior() -> None:
     mask = explorable_mask(world)
     free = mask & ~world.occupied
     area = free.sum() * world.spec.resolution_m**2
-    obstacles = 2 * 0.5 * 0.5 + 3 * 4.45 * 0.1  # two cabinets, three partitions
+    furniture = 0.49 + 0.4 + 0.42 + 0.48 + 0.32 + 0.4 + 0.24  # the seven boxes of env1.json
+    obstacles = furniture + 2 * 4.35 * 0.1  # and two partitions
     assert area == pytest.approx(22.0 - obstacles, abs=0.1)
 
 
