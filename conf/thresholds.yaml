@@ -5,12 +5,12 @@
 # this harness measured (noted beside them, 2026-12-13, shipped checkpoints), never the paper's
 # numbers. Cost is the `printed` formula (E = 0.5 L + T, A = M * area), in J/m^2.
 experiments:
-  ci:                                  # conf/experiment/ci.yaml: Env-1, seed 0, oracle mapping
-                                       # (no-return beams clear 3.5 m, the backends' rule)
+  ci:                                  # conf/experiment/ci.yaml: Env-1 v1 layout (env1_v1),
+                                       # seed 0, oracle mapping (no-return beams clear 3.5 m)
     "*":
       "*":
         collided: {max: 0}
-    env1:
+    env1_v1:
       MC:                              # measured: M 0.995, SSIM 1 (own reference), cost 11.3
         completeness: {min: 0.97}
         ssim: {min: 0.999}

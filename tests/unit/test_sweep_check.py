@@ -109,5 +109,5 @@ def test_unknown_experiment_and_missing_dir_exit_2(tmp_path: Path, thresholds: P
 def test_repository_thresholds_file_is_valid() -> None:
     doc = check.load_thresholds(check.DEFAULT_THRESHOLDS)
     assert {"ci", "paper"} <= set(doc["experiments"])
-    ci = doc["experiments"]["ci"]["env1"]
+    ci = doc["experiments"]["ci"]["env1_v1"]
     assert set(ci) == {"MC", "FD", "DDS", "Ours"}
