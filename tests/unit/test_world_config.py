@@ -62,8 +62,10 @@ def test_shipped_figures_exist() -> None:
 
 @pytest.mark.parametrize("name", ["env1_v1", "env2_v1", "env3_v1"])
 def test_first_layouts_stay_loadable_by_name(name: str) -> None:
-    """Issue #18 re-laid out Env-1/2/3; the first layouts remain `env=envK_v1`."""
+    """Issue #18 re-laid out Env-1 and Env-2 (Env-3 kept); the first layouts remain
+    `env=envK_v1`."""
     world = build_world(OmegaConf.load(CONF / "env" / f"{name}.yaml"))
     current = build_world(OmegaConf.load(CONF / "env" / f"{name[:4]}.yaml"))
-    assert world.name == name and world.area_m2 == current.area_m2
-    assert world.spec == current.spec and not np.array_equal(world.occupied, current.occupied)
+    assert world.name == name and world.area_m2 == current.area_m2 and world.spec == current.spec
+    same = np.array_equal(world.occupied, current.occupied)
+    assert same == (name == "env3_v1")

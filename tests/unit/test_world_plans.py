@@ -70,8 +70,7 @@ def test_env3_rooms_connected_through_doorways_for_an_inflated_robot() -> None:
     world = plan_world("env3")
     inflated = clearance_m(world.occupied, world.spec) >= 0.105 + 0.15
     labels, _ = ndimage.label(inflated, structure=ndimage.generate_binary_structure(2, 1))
-    room_centres = [(2.0, 2.6), (5.6, 2.8), (8.2, 1.8), (12.3, 2.8),  # south rooms
-                    (2.5, 6.5), (7.5, 6.3), (12.0, 6.3), (7.0, 4.5)]  # north rooms, corridor
+    room_centres = [(2.5, 2.5), (7.5, 3.0), (12.5, 2.5), (4.5, 7.0), (12.0, 8.5), (7.0, 4.5)]
     ids = set()
     for x, y in room_centres:
         r, c = world_to_cell(world.spec, np.array([x]), np.array([y]))
