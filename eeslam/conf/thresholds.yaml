@@ -7,12 +7,12 @@
 # scoring stage's: against the MC run of the same env and seed, [0, 1] intensities (re-measured
 # 2026-12-17 when scoring became its own stage: FD 0.940, DDS 0.918, Ours 0.877).
 experiments:
-  ci:                                  # conf/experiment/ci.yaml: Env-1, seed 0, oracle mapping
-                                       # (no-return beams clear 3.5 m, the backends' rule)
+  ci:                                  # conf/experiment/ci.yaml: Env-1 v1 layout (env1_v1),
+                                       # seed 0, oracle mapping (no-return beams clear 3.5 m)
     "*":
       "*":
         collided: {max: 0}
-    env1:
+    env1_v1:
       MC:                              # measured: M 0.995, SSIM 1 (own reference), cost 11.3
         completeness: {min: 0.97}
         ssim: {min: 0.999}

@@ -158,5 +158,5 @@ def test_a_failed_run_fails_the_gate(tmp_path: Path, thresholds: Path) -> None:
 def test_repository_thresholds_file_is_valid() -> None:
     doc = check.load_thresholds(check.DEFAULT_THRESHOLDS)
     assert {"ci", "paper"} <= set(doc["experiments"])
-    ci = doc["experiments"]["ci"]["env1"]
+    ci = doc["experiments"]["ci"]["env1_v1"]
     assert set(ci) == {"MC", "FD", "DDS", "Ours"}
