@@ -69,7 +69,7 @@ def test_bad_area_is_an_input_error_naming_the_field() -> None:
 
 
 def test_config_group_names_each_plan() -> None:
-    with initialize_config_dir(config_dir=str(REPO_ROOT / "conf"), version_base="1.3"):
+    with initialize_config_dir(config_dir=str(REPO_ROOT / "eeslam" / "conf"), version_base="1.3"):
         cfg = compose(config_name="config", overrides=["env=generated", "env.seed=3",
                                                        "env.area_m2=40"])
     assert cfg.env.name == "gen_a40_s3"
