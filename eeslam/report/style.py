@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import logging
 import os
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -52,9 +53,15 @@ def save_figure(fig: Any, png_path: Path) -> list[Path]:
     out = []
     for fmt in FORMATS:
         path = png_path.with_suffix(f".{fmt}")
-        tmp = path.with_name(f".{path.stem}.part.{fmt}")
-        fig.savefig(tmp, format=fmt)
-        os.replace(tmp, path)
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".part.{fmt}",
+                                        dir=path.parent)  # unique: two writers never collide
+        os.close(fd)
+        os.chmod(tmp_name, 0o644)  # mkstemp makes 0600; figures are meant to be shared
+        try:
+            fig.savefig(tmp_name, format=fmt)
+            os.replace(tmp_name, path)
+        finally:
+            Path(tmp_name).unlink(missing_ok=True)
         out.append(path)
     plt.close(fig)
     return out
