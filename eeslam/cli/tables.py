@@ -31,6 +31,9 @@ def main(argv: list[str] | None = None) -> int:
                         "paper's MSE column) or map_server's 0-254")
     p.add_argument("--registered", action="store_true",
                    help="score after the SE(2) registration search")
+    p.add_argument("--pool", action="append", default=[], metavar="GLOB=LABEL",
+                   help="one row group for every world whose name matches GLOB, e.g. "
+                        "'gen_*=generated' (plans x seeds are its samples); repeatable")
     p.add_argument("--exploit", choices=("cumulative", "phase"), default="cumulative",
                    help="read the Ours Exploit row as the whole run or the phase alone")
     p.add_argument("--claims-cost-formula", choices=REPORTED_COST_FORMULAS, default="printed",
@@ -38,10 +41,16 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(message)s")
     try:
+        pools = []
+        for item in args.pool:
+            glob, sep, label = item.partition("=")
+            if not sep or not glob or not label:
+                raise EeslamInputError(None, "--pool", f"expected GLOB=LABEL, got {item!r}")
+            pools.append((glob, label))
         paths, not_counted = make_tables(
             args.results_dir, args.out, allow_missing=args.allow_missing, exploit=args.exploit,
             claims_cost_formula=args.claims_cost_formula, reference=args.reference,
-            convention=args.convention, registered=args.registered)
+            convention=args.convention, registered=args.registered, pools=pools)
     except EeslamInputError as exc:
         print(f"eeslam-tables: error: {exc}", file=sys.stderr)
         return 2

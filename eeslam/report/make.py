@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -63,6 +64,7 @@ def make_tables(
     reference: str = "mc",
     convention: str = DEFAULT_CONVENTION,
     registered: bool = False,
+    pools: Sequence[tuple[str, str]] = (),
 ) -> tuple[list[Path], list[tuple[str, str, str, str]]]:
     """Score the runs (:func:`eeslam.report.scoring.score_results`), then write the measured
     Tables 3–4 (md, csv, tex) and claims.md; returns the paths written and the run folders that
@@ -74,7 +76,7 @@ def make_tables(
     if Path(results_dir).is_dir():
         score_results(results_dir)
     rs = load_results(results_dir, allow_missing=allow_missing, reference=reference,
-                      convention=convention, registered=registered)
+                      convention=convention, registered=registered, pools=pools)
     out = Path(out_dir)
     h3 = {q: label for q, label, _ in TABLE3_COLS}
     h4 = {q: label for q, label, _ in TABLE4_COLS}

@@ -16,11 +16,12 @@ under the chosen reference and convention.
 
 from __future__ import annotations
 
+import fnmatch
 import json
 import logging
 import math
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -229,9 +230,21 @@ def _order(names: Iterable[str], first: tuple[str, ...]) -> tuple[str, ...]:
     return tuple([n for n in first if n in names] + sorted(names - set(first)))
 
 
+def pooled_scenario(env_name: str, pools: Sequence[tuple[str, str]] = ()) -> str:
+    """The row group of a world: the label of the first ``(glob, label)`` pool its name matches
+    (``("gen_*", "generated")`` pools every generated plan into one row per method, its samples
+    being plans × seeds), else :func:`scenario_of`."""
+    for pattern, label in pools:
+        if fnmatch.fnmatchcase(env_name, pattern):
+            return label
+    return scenario_of(env_name)
+
+
 def load_results(root: str | Path, allow_missing: bool = False, reference: str = "mc",
-                 convention: str = DEFAULT_CONVENTION, registered: bool = False) -> ResultsSet:
-    """Every run under ``root`` (see the module docstring)."""
+                 convention: str = DEFAULT_CONVENTION, registered: bool = False,
+                 pools: Sequence[tuple[str, str]] = ()) -> ResultsSet:
+    """Every run under ``root`` (see the module docstring); ``pools`` groups worlds into one
+    scenario (:func:`pooled_scenario`)."""
     root = Path(root)
     if not root.is_dir():
         raise EeslamInputError(root, "folder", "results folder not found")
@@ -242,7 +255,7 @@ def load_results(root: str | Path, allow_missing: bool = False, reference: str =
     labels = _labels(found)
     runs, skipped = [], []
     for f in found:
-        scenario, label = scenario_of(f.env), labels[(f.method, f.variant)]
+        scenario, label = pooled_scenario(f.env, pools), labels[(f.method, f.variant)]
         if f.metrics is None:
             skipped.append((scenario, label, str(f.path), str(f.problem)))
             continue

@@ -299,3 +299,23 @@ def test_compute_run_metrics_output_is_readable_by_the_tables(tmp_path: Path) ->
     np.testing.assert_allclose(row_values(rs, "Env-1", "Ours/Explor", "completeness_pct"),
                                [75.0])
     assert row_values(rs, "Env-1", "Ours", "psnr_db").size == 0  # not scored yet
+
+
+def test_generated_plans_pool_into_one_row_with_an_interval(tmp_path: Path) -> None:
+    root = tmp_path / "r"
+    lengths = [10.0, 12.0, 14.0, 9.0]
+    for i, L in enumerate(lengths):
+        write_run(root, f"gen_a30_s{i}", "FD", 0, {"path_length_m": L, "time_s": 2.0 * L,
+                                                    "completeness": 0.9,
+                                                    "cost_j_per_m2": {"printed": 1.0}})
+    write_run(root, "house", "FD", 0, {"path_length_m": 99.0, "time_s": 9.0,
+                                       "completeness": 0.9, "cost_j_per_m2": {"printed": 1.0}})
+    assert main([str(root), "--out", str(tmp_path / "o"), "--pool", "gen_*=generated"]) == 0
+    t4 = _csv(tmp_path / "o" / "table4.csv")
+    row = t4[("generated", "FD")]
+    assert row["n_seeds"] == "4"
+    m, h = mean_ci95(np.array(lengths))
+    assert float(row["path_length_m_mean"]) == pytest.approx(m)
+    assert float(row["path_length_m_ci95"]) == pytest.approx(h)
+    assert t4[("house", "FD")]["n_seeds"] == "1"  # not pooled
+    assert main([str(root), "--out", str(tmp_path / "o"), "--pool", "nolabel"]) == 2
