@@ -209,15 +209,21 @@ def _find(root: Path, allow_missing: bool) -> list[_Found]:
     return found
 
 
+def _row_label(label: str) -> str:
+    """A variant label less its world overrides (a row spans worlds)."""
+    return ",".join(item for item in label.split(",")
+                    if item and not item.startswith(("env.", "env=")))
+
+
 def _labels(found: Iterable[_Found]) -> dict[tuple[str, str], str]:
-    """Row label per (method, variant): the method alone when it has one variant."""
-    variants: dict[str, set[tuple[str, str]]] = {}
-    for f in found:
-        variants.setdefault(f.method, set()).add((f.variant, f.variant_label))
+    """Row label per (method, row key): the method alone when it has one row."""
+    rows: dict[str, dict[str, str]] = {}
+    for f in sorted(found, key=lambda f: f.rel):
+        rows.setdefault(f.method, {}).setdefault(f.variant, _row_label(f.variant_label))
     out = {}
-    for method, vs in variants.items():
-        for variant, label in vs:
-            if len(vs) == 1:
+    for method, keys in rows.items():
+        for variant, label in keys.items():
+            if len(keys) == 1:
                 out[(method, variant)] = method
             else:
                 key = variant.rsplit(",", 1)[-1][:8] if variant else "legacy"
