@@ -32,6 +32,21 @@ def atomic_write_stream(path: Path, write: Callable[[BinaryIO], None]) -> None:
         raise
 
 
+def atomic_write_via(path: Path, write: Callable[[Path], None]) -> None:
+    """Call ``write(tmp_path)`` for a writer that wants a file name (matplotlib, evo), with a
+    unique temporary name in ``path``'s folder, then ``os.replace`` it over ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part" + path.suffix,
+                               dir=path.parent)
+    os.close(fd)
+    try:
+        os.chmod(tmp, 0o644)  # mkstemp creates 0600; run folders are meant to be shared
+        write(Path(tmp))
+        os.replace(tmp, path)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
+
+
 def atomic_write_bytes(path: Path, data: bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file in the same folder and ``os.replace``."""
     def _write(fh: BinaryIO) -> None:

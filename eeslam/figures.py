@@ -316,27 +316,6 @@ def figure_evo(runs: Sequence[RunView], out_dir: Path) -> list[Path]:
     return paths
 
 
-def collision_rate_curve(log_csv: Path, window: int = 100) -> tuple[np.ndarray, np.ndarray]:
-    """``(episode, collision rate)`` of a training log: the share of collisions over the last
-    ``window`` episodes (the paper's N_c / T_E on a moving window), from its per-episode
-    ``collided`` column, so that both methods' curves are computed alike; a log without one
-    falls back to its own ``collision_rate*`` column."""
-    import pandas as pd
-
-    from eeslam.errors import EeslamInputError
-
-    df = pd.read_csv(log_csv)
-    x = df["episode"].to_numpy(dtype=float) if "episode" in df else np.arange(1.0, len(df) + 1)
-    for col in ("collided", "collision", "crashed"):
-        if col in df:
-            hits = df[col].astype(str).str.lower().isin(("true", "1", "1.0")).astype(float)
-            return x, hits.rolling(window, min_periods=1).mean().to_numpy(dtype=float)
-    rate_cols = [c for c in df.columns if str(c).startswith("collision_rate")]
-    if rate_cols:
-        return x, df[rate_cols[0]].to_numpy(dtype=float)
-    raise EeslamInputError(log_csv, "columns", "no collided or collision_rate* column")
-
-
 def figure_collision_rate(logs: dict[str, Path], out_dir: Path) -> Path | None:
     """Fig. 7: collision rate over training episodes (100-episode window and cumulative) above
     completeness per episode, one line per available log — drawn by the training harness's

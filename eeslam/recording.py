@@ -40,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from eeslam.atomic import atomic_write_json, atomic_write_text
+from eeslam.atomic import atomic_write_json, atomic_write_text, atomic_write_via
 from eeslam.errors import EeslamInputError
 from eeslam.metrics import tum
 from eeslam.types import EpisodeRecord, OccupancyGrid, Pose2D
@@ -217,14 +217,7 @@ def slam_trajectory(episode: EpisodeRecord, fallback: np.ndarray) -> np.ndarray:
 
 def write_tum(path: Path, traj: np.ndarray) -> None:
     """Write a TUM file (:func:`eeslam.metrics.tum.write_tum`) atomically."""
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    os.close(fd)
-    tmp = Path(tmp_name)
-    try:
-        tum.write_tum(tmp, np.asarray(traj, dtype=np.float64))
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    atomic_write_via(path, lambda tmp: tum.write_tum(tmp, np.asarray(traj, dtype=np.float64)))
 
 
 # ----------------------------------------------------------------------------- maps

@@ -144,7 +144,13 @@ def _check_bound(value: object, bound: Mapping[str, float]) -> str | None:
 def check_results(results_dir: Path, thresholds: Mapping[str, Any],
                   experiment: str | None = None) -> list[Violation]:
     """Every violated bound of the runs under ``results_dir`` (an experiment folder)."""
-    runs, problems = read_runs(results_dir)
+    return check_runs(*read_runs(results_dir), results_dir, thresholds, experiment)
+
+
+def check_runs(runs: Sequence[RunMetrics], problems: Sequence[str], results_dir: Path,
+               thresholds: Mapping[str, Any], experiment: str | None = None
+               ) -> list[Violation]:
+    """Every violated bound of runs already read (:func:`read_runs`)."""
     exp = experiment or (str(runs[0].metrics.get("run", {}).get("experiment"))
                          if runs else Path(results_dir).name)
     exps = thresholds["experiments"]
@@ -183,12 +189,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if not args.results_dir.is_dir():
             raise EeslamInputError(args.results_dir, "results_dir", "no such folder")
-        violations = check_results(args.results_dir, load_thresholds(args.thresholds),
-                                   args.experiment)
+        thresholds = load_thresholds(args.thresholds)
+        runs, problems = read_runs(args.results_dir)  # scores and reads every run once
+        violations = check_runs(runs, problems, args.results_dir, thresholds, args.experiment)
     except EeslamInputError as exc:
         print(f"eeslam-check: error: {exc}", file=sys.stderr)
         return 2
-    n_runs = len(read_runs(args.results_dir)[0])
+    n_runs = len(runs)
     if violations:
         print(f"eeslam-check: {len(violations)} violated bound(s) in {n_runs} run(s):")
         for v in violations:

@@ -6,9 +6,11 @@ from __future__ import annotations
 
 import logging
 import os
-import tempfile
+from functools import partial
 from pathlib import Path
 from typing import Any
+
+from eeslam.atomic import atomic_write_via
 
 STYLE_PATH = Path(__file__).with_name("eeslam.mplstyle")
 #: Formats every figure is written in (vector beside raster).
@@ -53,15 +55,7 @@ def save_figure(fig: Any, png_path: Path) -> list[Path]:
     out = []
     for fmt in FORMATS:
         path = png_path.with_suffix(f".{fmt}")
-        fd, tmp_name = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".part.{fmt}",
-                                        dir=path.parent)  # unique: two writers never collide
-        os.close(fd)
-        os.chmod(tmp_name, 0o644)  # mkstemp makes 0600; figures are meant to be shared
-        try:
-            fig.savefig(tmp_name, format=fmt)
-            os.replace(tmp_name, path)
-        finally:
-            Path(tmp_name).unlink(missing_ok=True)
+        atomic_write_via(path, partial(fig.savefig, format=fmt))
         out.append(path)
     plt.close(fig)
     return out

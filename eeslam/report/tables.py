@@ -27,7 +27,14 @@ from eeslam.report.published import (
     table3_by_key,
     table4_by_key,
 )
-from eeslam.report.results import PHASE_ROWS, ResultsSet, row_runs, row_values, run_summary
+from eeslam.report.results import (
+    PHASED_METHODS,
+    ResultsSet,
+    row_runs,
+    row_values,
+    run_summary,
+    split_row,
+)
 from eeslam.report.stats import mean_ci95
 
 TABLE3_COLS = (("mse", "MSE", 3), ("psnr_db", "PSNR (dB)", 1), ("ssim", "SSIM", 3))
@@ -92,7 +99,7 @@ def _cell(values: np.ndarray | None, published: Printed | None, decimals: int) -
 
 def _status(rs: ResultsSet, scenario: str, row: str, n: int) -> str:
     """``ok``, or what went wrong: ``2/3 collided``, ``1/3 step limit``, ``1 failed: …``."""
-    method = row.rsplit("/", 1)[0] if row.rsplit("/", 1)[-1] in PHASE_ROWS else row
+    method, phase = split_row(row)
     summary = run_summary(row_runs(rs, scenario, method))
     marks = []
     if summary["collided"]:
@@ -102,8 +109,7 @@ def _status(rs: ResultsSet, scenario: str, row: str, n: int) -> str:
     marks += [f"not counted {folder}: {why}" for s, m, folder, why in rs.skipped
               if s == scenario and m == method]
     if n == 0 and summary["n"]:
-        phase = row.rsplit("/", 1)[-1] if method != row else ""
-        marks.insert(0, f"no {phase.lower()} phase in {summary['n']} run(s)" if phase else
+        marks.insert(0, f"no {phase} phase in {summary['n']} run(s)" if phase else
                      f"{summary['n']} run(s), none scored (no MC run of the same env and seed?)")
     if n == 0:
         return "missing" + (f" ({'; '.join(marks)})" if marks else "")
@@ -119,7 +125,7 @@ def table4_rows(rs: ResultsSet) -> list[str]:
     """Table 4's rows: a phased method (the paper's Ours) gives an Explor and an Exploit row."""
     out = []
     for label in table3_rows(rs):
-        if rs.base_methods.get(label, label) == "Ours":
+        if rs.base_methods.get(label, label) in PHASED_METHODS:
             out += [f"{label}/Explor", f"{label}/Exploit"]
         else:
             out.append(label)
@@ -142,7 +148,7 @@ def build_table3(rs: ResultsSet, published_dir: Path = PUBLISHED_DIR) -> list[Ta
 
 
 def _has_anything(rs: ResultsSet, scenario: str, row: str) -> bool:
-    method = row.rsplit("/", 1)[0] if row.rsplit("/", 1)[-1] in PHASE_ROWS else row
+    method = split_row(row)[0]
     return bool(row_runs(rs, scenario, method)) or any(
         s == scenario and m == method for s, m, _, _ in rs.skipped)
 

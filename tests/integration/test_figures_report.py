@@ -43,15 +43,6 @@ def test_map_image_is_map_server_grey() -> None:
     assert figures.map_image(grid).tolist() == [[205, 254, 0]]
 
 
-def test_collision_rate_curve_window(tmp_path: Path) -> None:
-    log = tmp_path / "train_log.csv"
-    rows = ["episode,collided"] + [f"{i + 1},{'True' if i < 4 else 'False'}" for i in range(8)]
-    log.write_text("\n".join(rows) + "\n")
-    x, rate = figures.collision_rate_curve(log, window=4)
-    assert x.tolist() == [1, 2, 3, 4, 5, 6, 7, 8]
-    np.testing.assert_allclose(rate, [1, 1, 1, 1, 0.75, 0.5, 0.25, 0.0])
-
-
 def test_make_figures_and_report(tiny_results: Path, tmp_path: Path) -> None:
     ckpt = tmp_path / "checkpoints"
     (ckpt / "ddpg_bee").mkdir(parents=True)
