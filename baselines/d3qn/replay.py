@@ -2,8 +2,9 @@
 
 Transition ``i`` is drawn with probability ``p_i^alpha / sum_k p_k^alpha`` (stratified over the
 batch) and weighted by ``(N * P(i))^(-beta) / max_j w_j``. New transitions get the largest
-priority seen so far. Sampling is one cumulative sum and a ``searchsorted`` over the stored
-priorities (O(N) vectorised; N ≤ a few 1e5 here), simpler than a sum tree at this size.
+priority seen so far. Priorities live in a sum tree (:mod:`baselines.d3qn.sum_tree`): a minibatch
+is drawn and re-prioritised in O(B log N) — a cumulative sum over a full 2·10^5 buffer cost
+1.5 ms per update, a quarter of the update (``make bench``, docs/ASSUMPTIONS.md).
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from baselines.d3qn.sum_tree import find_prefix, leaf_count, rebuild, set_leaves
 
 
 @dataclass(frozen=True)
@@ -38,7 +41,8 @@ class PrioritizedReplay:
         self.action = np.zeros(self.capacity, dtype=np.int64)
         self.reward = np.zeros(self.capacity, dtype=np.float32)
         self.terminated = np.zeros(self.capacity, dtype=np.float32)
-        self.priority = np.zeros(self.capacity, dtype=np.float64)
+        self.tree = np.zeros(2 * leaf_count(self.capacity), dtype=np.float64)
+        self.priority = self.tree[self.tree.shape[0] // 2:][: self.capacity]  # the leaves (view)
         self.max_priority = 1.0
         self.pos = 0
         self.size = 0
@@ -52,7 +56,7 @@ class PrioritizedReplay:
         self.action[i] = action
         self.reward[i] = reward
         self.terminated[i] = float(terminated)
-        self.priority[i] = self.max_priority**self.alpha
+        set_leaves(self.tree, np.array([i]), np.array([self.max_priority**self.alpha]))
         self.pos = (i + 1) % self.capacity
         self.size = min(self.size + 1, self.capacity)
 
@@ -60,12 +64,10 @@ class PrioritizedReplay:
         """Stratified proportional sample of ``batch_size`` transitions."""
         if self.size == 0:
             raise ValueError("cannot sample from an empty replay buffer")
-        p = self.priority[: self.size]
-        cum = np.cumsum(p)
-        total = cum[-1]
+        total = float(self.tree[1])
         u = (np.arange(batch_size) + rng.random(batch_size)) * (total / batch_size)
-        idx = np.minimum(np.searchsorted(cum, u, side="right"), self.size - 1)
-        prob = p[idx] / total
+        idx = find_prefix(self.tree, u, self.size)
+        prob = self.priority[idx] / total
         w = (self.size * prob) ** (-beta)
         w = w / w.max()
         return Batch(self.obs[idx], self.action[idx], self.reward[idx], self.next_obs[idx],
@@ -74,7 +76,7 @@ class PrioritizedReplay:
     def update_priorities(self, index: np.ndarray, td_error: np.ndarray) -> None:
         """Set priorities ``|td| + eps`` (raised to ``alpha``) of the sampled transitions."""
         pr = np.abs(np.asarray(td_error, dtype=np.float64)) + self.eps
-        self.priority[index] = pr**self.alpha
+        set_leaves(self.tree, np.asarray(index, dtype=np.int64), pr**self.alpha)
         self.max_priority = max(self.max_priority, float(pr.max()))
 
     def state_dict(self) -> dict[str, object]:
@@ -90,6 +92,8 @@ class PrioritizedReplay:
         n = int(d["size"])  # type: ignore[call-overload]
         for k in ("obs", "next_obs", "action", "reward", "terminated", "priority"):
             getattr(self, k)[:n] = np.asarray(d[k])
+        self.priority[n:] = 0.0
+        rebuild(self.tree)
         self.max_priority = float(d["max_priority"])  # type: ignore[arg-type]
         self.pos = int(d["pos"])  # type: ignore[call-overload]
         self.size = n
@@ -106,6 +110,6 @@ def add_batch(replay: PrioritizedReplay, obs: np.ndarray, action: np.ndarray, re
     replay.action[idx] = action
     replay.reward[idx] = reward
     replay.terminated[idx] = np.asarray(terminated, dtype=np.float32)
-    replay.priority[idx] = replay.max_priority**replay.alpha
+    set_leaves(replay.tree, idx.astype(np.int64), np.full(b, replay.max_priority**replay.alpha))
     replay.pos = int((replay.pos + b) % replay.capacity)
     replay.size = int(min(replay.size + b, replay.capacity))

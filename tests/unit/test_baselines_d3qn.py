@@ -88,3 +88,26 @@ def test_checkpoint_errors_name_file_and_field(tmp_path: Path) -> None:
     assert e.value.field == "format"
     with pytest.raises(EeslamInputError):
         load_qnet(tmp_path / "missing.pt")
+
+
+def test_sum_tree_samples_as_the_cumulative_sum_and_rebuilds_bit_for_bit() -> None:
+    from baselines.d3qn.sum_tree import find_prefix, leaf_count, rebuild, set_leaves
+
+    rng = np.random.default_rng(3)
+    n = 1000
+    tree = np.zeros(2 * leaf_count(n))
+    assert tree.shape[0] == 2048
+    p = rng.random(n) ** 3
+    for start in range(0, n, 64):                       # incremental writes, in batches
+        idx = np.arange(start, min(start + 64, n))
+        set_leaves(tree, idx, p[idx])
+    set_leaves(tree, np.array([5, 5]), np.array([0.3, 0.7]))   # the last write wins
+    p[5] = 0.7
+    assert tree[1] == pytest.approx(p.sum(), rel=1e-12)
+    u = rng.random(5000) * p.sum()
+    want = np.minimum(np.searchsorted(np.cumsum(p), u, side="right"), n - 1)
+    np.testing.assert_array_equal(find_prefix(tree, u, n), want)
+    other = np.zeros_like(tree)
+    other[tree.shape[0] // 2:] = tree[tree.shape[0] // 2:]
+    rebuild(other)
+    np.testing.assert_array_equal(other, tree)          # exact resume rebuilds the same tree
