@@ -39,7 +39,7 @@ def rebuild(tree: np.ndarray) -> None:
 
 @numba.njit(cache=True)
 def find_prefix(tree: np.ndarray, mass: np.ndarray, size: int) -> np.ndarray:
-    """Leaf ``i`` with ``sum(p[:i]) <= mass < sum(p[:i + 1])`` per query (clamped below ``size``)."""
+    """Leaf ``i`` with ``sum(p[:i]) <= mass < sum(p[:i + 1])`` per query (``< size``)."""
     cap = tree.shape[0] // 2
     out = np.empty(mass.shape[0], dtype=np.int64)
     for q in range(mass.shape[0]):

@@ -85,10 +85,8 @@ class ToyVecEnv:
         terminated = out
         truncated = ~out & (self.steps >= self.max_episode_steps)
         obs = self._obs()
-        info: dict[str, Any] = {
-            "collided": out.copy(),
-            "completeness": np.zeros(self.num_envs),
-        }
+        comp = np.minimum(self.steps / 50.0, 1.0)   # a clock: 95 % at the 48th step
+        info: dict[str, Any] = {"collided": out.copy(), "completeness": comp}
         done = terminated | truncated
         if done.any():
             final_obs = np.full(self.num_envs, None, dtype=object)
@@ -98,7 +96,7 @@ class ToyVecEnv:
                 term[i] = "collision" if terminated[i] else "step_limit"
             info["final_obs"] = final_obs
             info["final_info"] = {"termination": term, "_termination": done.copy(),
-                                  "collided": out.copy(), "completeness": np.zeros(self.num_envs)}
+                                  "collided": out.copy(), "completeness": comp.copy()}
             self._reset_rows(np.flatnonzero(done))
             obs = self._obs()
         return obs, reward.astype(np.float32), terminated, truncated, info

@@ -20,6 +20,7 @@ from eeslam.metrics.cost import (
     path_length_m,
 )
 from eeslam.metrics.map_quality import resample_to
+from eeslam.metrics.progress import progress_metrics
 from eeslam.metrics.trajectory import trajectory_error
 from eeslam.metrics.tum import check_traj
 from eeslam.types import OccupancyGrid
@@ -34,7 +35,7 @@ def on_world_grid(grid: OccupancyGrid, world: World) -> OccupancyGrid:
     if grid.spec == world.spec:
         return grid
     return OccupancyGrid(resample_to(grid, world.spec).astype(np.int8), world.spec)
-METRICS_SCHEMA_VERSION = 2
+METRICS_SCHEMA_VERSION = 3   # 3: the ``progress`` block
 
 
 def _costs(length_m: float, time_s: float, comp: float | None, area_m2: float) -> dict:
@@ -170,6 +171,8 @@ def compute_run_metrics(
         "termination": str(termination),
     }
     out.update(_traj_scores(true, est))
+    out["progress"] = None if completeness_trace is None else progress_metrics(
+        true, np.asarray(completeness_trace, dtype=np.float64))
     out["phases"] = None if phases is None else _phase_metrics(
         true, phases, mask, world, comp, float(world.area_m2), completeness_trace, phase_maps,
         t_end_s,

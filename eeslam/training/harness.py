@@ -63,6 +63,15 @@ def _episode_end(infos: dict[str, Any], i: int, terminated: bool) -> tuple[str, 
         row.get("completeness", math.nan))
 
 
+def _completeness_now(infos: dict[str, Any], done: np.ndarray) -> np.ndarray:
+    """Each env's completeness after this step (a finished episode's from its final info)."""
+    n = done.shape[0]
+    comp = np.asarray(infos.get("completeness", np.full(n, np.nan)), dtype=np.float64).copy()
+    for i in np.flatnonzero(done):
+        comp[i] = _episode_end(infos, int(i), False)[2]
+    return comp
+
+
 def _real_next(next_obs: dict[str, np.ndarray], infos: dict[str, Any], done: np.ndarray
                ) -> dict[str, np.ndarray]:
     real = {k: np.array(v, copy=True) for k, v in next_obs.items()}
@@ -86,6 +95,7 @@ class _Loop:
         self.best_step = -1
         self.ep_return = np.zeros(n_env)
         self.ep_len = np.zeros(n_env, dtype=np.int64)
+        self.steps_to_target = np.full(n_env, -1, dtype=np.int64)   # -1: not reached yet
 
     def elapsed(self) -> float:
         """Wall seconds of the run so far (earlier calls included)."""
@@ -170,12 +180,15 @@ def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, see
         lp.ep_return += np.asarray(rewards, np.float64)
         lp.ep_len += 1
         lp.global_step += n_env
+        reached = (lp.steps_to_target < 0) & (_completeness_now(infos, done)
+                                              >= knobs.eval_done_threshold)
+        lp.steps_to_target[reached] = lp.ep_len[reached]
         wall = lp.elapsed()
         for i in np.flatnonzero(done):
             termination, collided, comp = _episode_end(infos, int(i), bool(term[i]))
             logger.episode(lp.global_step, int(i), float(lp.ep_return[i]), int(lp.ep_len[i]),
-                           termination, collided, comp, wall)
-        lp.ep_return[done], lp.ep_len[done] = 0.0, 0
+                           termination, collided, comp, wall, int(lp.steps_to_target[i]))
+        lp.ep_return[done], lp.ep_len[done], lp.steps_to_target[done] = 0.0, 0, -1
         obs = next_obs
         if not overlap:
             losses = _updates(algo, knobs, lp, logger, lp.global_step, n_env) or losses
@@ -237,7 +250,7 @@ def _boundary(envs: Any, algo: Algorithm, logger: RunLogger, lp: _Loop, out_dir:
     for i in np.flatnonzero(lp.ep_len > 0):
         logger.episode(lp.global_step, int(i), float(lp.ep_return[i]), int(lp.ep_len[i]),
                        "cut", False, math.nan, wall)
-    lp.ep_return[:], lp.ep_len[:] = 0.0, 0
+    lp.ep_return[:], lp.ep_len[:], lp.steps_to_target[:] = 0.0, 0, -1
     obs, _ = envs.reset(seed=boundary_seeds(seed, lp.global_step, int(envs.num_envs)))
     _save_checkpoint(algo, logger, lp, out_dir)
     return obs  # type: ignore[no-any-return]

@@ -1,4 +1,6 @@
-"""The one training logger: ``train_log.csv`` (a row per episode), ``eval_log.csv`` (a row per
+"""The one training logger: ``train_log.csv`` (a row per episode; ``steps_to_target`` is the
+episode step at which completeness first reached ``eval_done_threshold``, empty when it did
+not), ``eval_log.csv`` (a row per
 validation world and evaluation), TensorBoard (``charts/``, ``losses/``, ``eval/``) and a tqdm
 bar whose postfix shows the windowed return, collision rate and completeness.
 
@@ -17,8 +19,8 @@ from typing import Any
 from tqdm import tqdm
 
 LOG_FIELDS = ("episode", "global_step", "env", "return", "length", "termination", "collided",
-              "completeness", "collision_rate_window", "collision_rate_cum",
-              "completeness_window", "wall_s")
+              "completeness", "steps_to_target", "collision_rate_window",
+              "collision_rate_cum", "completeness_window", "wall_s")
 EVAL_FIELDS = ("global_step", "world", "completeness", "time_to_target_s", "collided",
                "stall_s", "steps", "termination", "score")
 
@@ -58,7 +60,8 @@ class RunLogger:
                         dynamic_ncols=True, mininterval=2.0)
 
     def episode(self, global_step: int, env: int, ret: float, length: int, termination: str,
-                collided: bool, completeness: float, wall_s: float) -> None:
+                collided: bool, completeness: float, wall_s: float,
+                steps_to_target: int = -1) -> None:
         """Append one episode's row (and its TensorBoard points)."""
         if termination != "cut":
             self.n_done += 1
@@ -70,6 +73,7 @@ class RunLogger:
             "episode": self.n_rows, "global_step": global_step, "env": env,
             "return": round(ret, 6), "length": length, "termination": termination,
             "collided": int(collided), "completeness": round(completeness, 6),
+            "steps_to_target": steps_to_target if steps_to_target >= 0 else "",
             "collision_rate_window": round(_mean(self.coll), 6),
             "collision_rate_cum": round(self.n_coll / max(self.n_done, 1), 6),
             "completeness_window": round(_mean(self.comp), 6), "wall_s": round(wall_s, 3),

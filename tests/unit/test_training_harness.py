@@ -220,3 +220,15 @@ def test_worker_collector_is_deterministic_and_resumes_exactly(tmp_path: Path) -
         runs.append(_log(tmp_path / name))
     pd.testing.assert_frame_equal(runs[0], runs[1])
     assert len(runs[0]) > 5
+
+
+def test_the_log_records_when_each_episode_reached_the_target(tmp_path: Path) -> None:
+    """``steps_to_target``: the toy env's completeness is a clock that reaches 95 % at step 48."""
+    envs = ToyVecEnv(num_envs=2, max_episode_steps=60)
+    train_run(envs, _d3qn(), _knobs(total_env_steps=400, checkpoint_every_steps=10**6),
+              tmp_path, seed=0)
+    log = pd.read_csv(tmp_path / "train_log.csv")
+    long_enough = log["length"] >= 48
+    assert long_enough.any() and (~long_enough).any()
+    assert (log.loc[long_enough, "steps_to_target"] == 48).all()
+    assert log.loc[~long_enough, "steps_to_target"].isna().all()
