@@ -28,7 +28,8 @@ One control step (:func:`dwa_command`), with the TurtleBot3 Burger's move_base c
    the window). ``costmap_cost`` is costmap_2d's inflation
    ``252 exp(-cost_scaling (d - r_inscribed))`` up to ``inflation_radius_m``; a trajectory whose
    footprint (``inscribed_radius_m + footprint_padding_m``; the padding also absorbs the
-   cell-centre distance error of the raster) meets an obstacle is invalid.
+   cell-centre distance error of the raster) meets an obstacle is invalid, unless the robot is
+   inside the padding already and the trajectory does not get closer (:func:`trajectory_valid`).
 4. The cheapest valid sample is the command; none valid means ``(0, 0)`` and ``valid=False``
    (move_base then counts towards its recovery, :mod:`baselines.planning.move_base`).
 
@@ -198,6 +199,24 @@ def _lookup(field: np.ndarray, spec: GridSpec, x: np.ndarray, y: np.ndarray,
     return out
 
 
+def trajectory_valid(clearance_m: np.ndarray, clearance_now_m: float,
+                     cfg: DwaConfig) -> np.ndarray:
+    """Which rolled-out trajectories ``(S, n_sim_points)`` of obstacle distances are allowed.
+
+    A trajectory is valid when its padded footprint never meets an obstacle. Inside the
+    padding already (``clearance_now_m`` below it, e.g. stopped next to a door jamb), a
+    trajectory is also valid when it never brings the footprint closer than it is now and
+    never meets the inscribed radius — the escape that costmap_2d's non-lethal inflated cells
+    allow in ROS (ours; without it no sample was valid and move_base aborted the goal).
+    """
+    padded = cfg.inscribed_radius_m + cfg.footprint_padding_m
+    low = clearance_m.min(axis=1)
+    valid = low > padded
+    if clearance_now_m <= padded:
+        valid |= (low > cfg.inscribed_radius_m) & (low >= clearance_now_m - 1e-9)
+    return np.asarray(valid)
+
+
 def path_distance(path_xy_m: np.ndarray, window: GridSpec) -> np.ndarray:
     """Euclidean distance (m) from every window cell to the path points inside the window."""
     r, c = world_to_cell(window, path_xy_m[:, 0], path_xy_m[:, 1])
@@ -243,7 +262,8 @@ def dwa_command(pose: Pose2D, v_now: float, w_now: float, path_xy_m: np.ndarray,
     traj = rollout(pose, v, w, cfg)
     x, y = traj[..., 0], traj[..., 1]
     clearance = _lookup(local.dist_m, win, x, y, outside=0.0)
-    valid = clearance.min(axis=1) > cfg.inscribed_radius_m + cfg.footprint_padding_m
+    valid = trajectory_valid(clearance, float(_lookup(local.dist_m, win, np.array([pose.x_m]),
+                                                      np.array([pose.y_m]), 0.0)[0]), cfg)
     if not valid.any():
         return DwaCommand(0.0, 0.0, False)
     occ_cost = inflation_cost(clearance, cfg).max(axis=1)

@@ -128,3 +128,27 @@ def test_move_base_recovers_then_aborts_when_the_path_is_walled_off() -> None:
     steps, _ = _drive(mb, g, spec, Pose2D(0.8, 2.0, 0.0), 2000)
     assert steps[-1][2] == "aborted"
     assert mb.n_recoveries == MoveBaseConfig().max_recoveries
+
+
+def test_dwa_escapes_from_inside_the_padding_without_getting_closer() -> None:
+    """Stopped 0.15 m from a wall (inside the 0.205 m padded footprint), with the path leading
+    away: DWA drives away instead of finding no valid trajectory; nothing that gets closer is
+    allowed."""
+    from baselines.planning.dwa import DwaConfig, dwa_command, local_map, trajectory_valid
+    from eeslam.types import GridSpec, Pose2D
+
+    spec = GridSpec(resolution_m=0.05, origin_x_m=0.0, origin_y_m=0.0, nx=80, ny=80)
+    grid = np.zeros(spec.shape, dtype=np.int8)
+    grid[:, 40:] = 100                                   # a wall at x = 2.0 m
+    pose = Pose2D(2.0 - 0.15, 2.0, np.pi)                # facing away from it
+    local = local_map(grid, spec, (pose.x_m, pose.y_m), 1.5)
+    away = np.column_stack([np.linspace(1.8, 0.8, 21), np.full(21, 2.0)])
+    cmd = dwa_command(pose, 0.0, 0.0, away, local, 0.2, DwaConfig())
+    assert cmd.valid and cmd.v_m_s > 0.0
+    cfg = DwaConfig()                                    # padded footprint 0.205 m
+    clearance = np.array([[0.15, 0.16, 0.20], [0.15, 0.14, 0.13], [0.15, 0.12, 0.10],
+                          [0.30, 0.25, 0.21]])
+    np.testing.assert_array_equal(trajectory_valid(clearance, 0.15, cfg),
+                                  [True, False, False, True])
+    np.testing.assert_array_equal(trajectory_valid(clearance, 0.30, cfg),
+                                  [False, False, False, True])   # outside the padding: as before
