@@ -6,7 +6,11 @@ same independence from the SLAM estimate (whose errors are what the reference ma
 localising in the ground-truth map: the pose is predicted with the commanded ``(v, omega)``
 (:func:`eeslam.sim.motion.integrate_unicycle`), then corrected by an exhaustive search over a
 small window of pose offsets that minimises the truncated mean squared distance of the scan end
-points to the nearest wall (a likelihood-field scan matcher, Thrun, Burgard & Fox 2005, §6.4).
+points to the nearest wall (a likelihood-field scan matcher, Thrun, Burgard & Fox 2005, §6.4)
+plus a penalty on the offset from the prediction (Cartographer's real-time correlative matcher's
+``translation_delta_cost_weight`` / ``rotation_delta_cost_weight``): along a corridor the
+match is flat, and without the prior the belief slid by the whole window every step (0.4 m off
+in a 9.5 m long room of a generated plan, and MC drove into a block; docs/ASSUMPTIONS.md).
 """
 
 from __future__ import annotations
@@ -31,6 +35,9 @@ class LocaliserConfig:
     n_steps: int = 5
     n_points: int = 90
     truncate_m: float = 0.3
+    prior_cost_m2: float = 2.5e-5
+    """added to the mean squared residual (m²) at an offset of a full window from the
+    prediction, quadratic in between (translation and rotation alike); 0: no prior"""
 
 
 def likelihood_field_m(world: World) -> np.ndarray:
@@ -61,8 +68,10 @@ def match_scan(
     px = cand[:, 0:1] + rng[None, :] * np.cos(th)
     py = cand[:, 1:2] + rng[None, :] * np.sin(th)
     d = _bilinear(field_m, world.spec, px, py)
-    score = np.minimum(d, cfg.truncate_m) ** 2
-    best = np.array(cand[int(np.argmin(score.mean(axis=1)))], dtype=np.float64)
+    score = (np.minimum(d, cfg.truncate_m) ** 2).mean(axis=1)
+    score += cfg.prior_cost_m2 * ((dx.ravel() ** 2 + dy.ravel() ** 2) / cfg.window_m**2
+                                  + (dth.ravel() / cfg.window_rad) ** 2)
+    best = np.array(cand[int(np.argmin(score))], dtype=np.float64)
     best[2] = float(wrap_angle(float(best[2])))
     return best
 

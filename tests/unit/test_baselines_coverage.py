@@ -60,3 +60,26 @@ def test_known_map_localiser_recovers_a_pose_offset() -> None:
     best = match_scan(likelihood_field_m(world), world, guess, scan, cfg)
     assert np.hypot(*(best[:2] - true[:2])) < 0.015
     assert abs(best[2] - true[2]) < 0.01
+
+
+def test_known_map_localiser_stays_at_the_prediction_along_a_featureless_corridor() -> None:
+    """Along a corridor the scan match is flat in x; the motion prior keeps the belief at the
+    prediction, where the prior-less matcher slid to the edge of its window every step."""
+    from baselines.mc.localiser import LocaliserConfig, likelihood_field_m, match_scan
+    from eeslam.sim.lidar import beam_angles, build_cast_grid, cast_rays
+    from eeslam.types import Pose2D, Scan
+    from eeslam.world.base import World
+
+    spec = GridSpec(0.05, 0.0, 0.0, 400, 24)             # 20 m x 1.2 m, the ends out of range
+    occ = np.zeros(spec.shape, dtype=bool)
+    occ[:2, :] = occ[-2:, :] = occ[:, :2] = occ[:, -2:] = True
+    world = World("corridor", spec, occ, Pose2D(10.0, 0.6, 0.0), 24.0)
+    true = np.array([10.0, 0.6, 0.0])
+    ang = beam_angles(360)
+    ranges = cast_rays(build_cast_grid(occ, spec), true, ang, 3.5)[0]
+    scan = Scan(np.where(ranges < 3.5, ranges, np.inf), 0.0, 2 * np.pi / 360, 0.12, 3.5)
+    field = likelihood_field_m(world)
+    with_prior = match_scan(field, world, true, scan, LocaliserConfig())
+    without = match_scan(field, world, true, scan, LocaliserConfig(prior_cost_m2=0.0))
+    assert abs(with_prior[0] - true[0]) < 1e-9
+    assert abs(without[0] - true[0]) > 0.01

@@ -36,3 +36,5 @@ localiser:
   n_steps: 5                   # candidates per axis
   n_points: 90                 # scan end points used
   truncate_m: 0.3              # likelihood-field truncation
+  prior_cost_m2: 2.5e-5        # motion prior (Cartographer's delta-cost weights): residual m^2 at a
+                               # full window's offset; 0 reproduces the prior-less v1 matcher
