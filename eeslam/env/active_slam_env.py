@@ -83,6 +83,10 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         ``None``, ``"rgb_array"`` (:meth:`render` returns the frame of
         :func:`eeslam.env.render.render_frame`) or ``"human"`` (a matplotlib window, updated
         every step).
+    world_sampler
+        ``None`` (default): every episode in ``world``. An object with ``draw(rng) -> World``
+        (:class:`~eeslam.world.sampler.PlanSampler`): each reset draws the episode's world with
+        the env's generator first (a training option).
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array", "human"], "render_fps": 5}
@@ -105,6 +109,7 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         cast_grid: CastGrid | None = None,
         explorable: np.ndarray | None = None,
         render_mode: str | None = None,
+        world_sampler: Any = None,
     ) -> None:
         super().__init__()
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -126,21 +131,11 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self.plateau_steps = None if plateau_steps is None else int(plateau_steps)
         self.plateau_min_gain = float(plateau_min_gain)
         self._plateau_ref = (0.0, 0)
-        self.sim = Simulator(world, self.sim_cfg, cast_grid=cast_grid)
-        self.mask = explorable if explorable is not None else explorable_mask(world)
-        self._mask_size = max(int(self.mask.sum()), 1)
-        self._start_cells: tuple[np.ndarray, np.ndarray] | None = None
-        if random_start_clearance_m is not None:
-            self._start_cells = start_cells(world.occupied, world.spec,
-                                            float(random_start_clearance_m), within=self.mask)
-            if self._start_cells[0].size == 0:
-                raise EeslamInputError(
-                    None, "random_start_clearance_m", f"no explorable cell of world "
-                    f"{world.name} is {float(random_start_clearance_m):.3f} m from obstacles")
+        self.random_start_clearance_m = random_start_clearance_m
+        self.world_sampler = world_sampler
         self._fast_count = completeness_count == "explorable" and isinstance(
             self.slam, SupportsKnownCount)
-        if self._fast_count:
-            self.slam.set_count_mask(self.mask)  # type: ignore[attr-defined]
+        self._set_world(world, cast_grid, explorable)
         self.observation_space: spaces.Dict = observation_space(self.obs_cfg)  # type: ignore[assignment]
         self.action_space: spaces.Box = _action_space()  # type: ignore[assignment]
         self._zero = Pose2D(0.0, 0.0, 0.0)
@@ -151,6 +146,24 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._completeness = 0.0
 
     # -- helpers -----------------------------------------------------------------------------
+    def _set_world(self, world: World, cast_grid: CastGrid | None = None,
+                   explorable: np.ndarray | None = None) -> None:
+        """Everything that depends on the world: simulator, explorable set, start cells."""
+        self.world = world
+        self.sim = Simulator(world, self.sim_cfg, cast_grid=cast_grid)
+        self.mask = explorable if explorable is not None else explorable_mask(world)
+        self._mask_size = max(int(self.mask.sum()), 1)
+        self._start_cells: tuple[np.ndarray, np.ndarray] | None = None
+        if self.random_start_clearance_m is not None:
+            clear = float(self.random_start_clearance_m)
+            self._start_cells = start_cells(world.occupied, world.spec, clear, within=self.mask)
+            if self._start_cells[0].size == 0:
+                raise EeslamInputError(
+                    None, "random_start_clearance_m", f"no explorable cell of world "
+                    f"{world.name} is {clear:.3f} m from obstacles")
+        if self._fast_count:
+            self.slam.set_count_mask(self.mask)  # type: ignore[attr-defined]
+
     def _completeness_now(self) -> float:
         if self._fast_count:
             return self.slam.known_count / self._mask_size  # type: ignore[attr-defined,no-any-return]
@@ -183,6 +196,10 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
         super().reset(seed=seed)
+        if self.world_sampler is not None:          # a new training world every episode
+            world = self.world_sampler.draw(self.np_random)
+            if world is not self.world:
+                self._set_world(world)
         start = self._start_pose()
         sim_seed, slam_seed = self.np_random.integers(0, _SEED_HIGH, size=2)
         st = self.sim.reset(start, np.random.default_rng(int(sim_seed)))

@@ -2,7 +2,9 @@
 
 1. Split ``cfg.agent.train`` into the shared knobs (:class:`~eeslam.training.knobs.TrainKnobs`),
    the optional training-only ``slam`` / ``reward`` nodes (they replace ``cfg.slam`` /
-   ``cfg.reward`` for training and validation) and the algorithm's own node.
+   ``cfg.reward`` for training and validation), the optional ``worlds`` node (the per-episode
+   training worlds, :func:`~eeslam.world.sampler.plan_sampler`; training envs only) and the
+   algorithm's own node.
 2. The run folder (``cfg.run_dir``, else Hydra's ``results/train/<agent>/seed=<k>``): when it
    holds a checkpoint, the stored ``config.yaml`` must equal the requested settings except for
    :data:`~eeslam.training.knobs.RESUMABLE_KEYS`, else exit 2 naming the differing keys.
@@ -39,7 +41,7 @@ log = logging.getLogger(__name__)
 
 SHIPPED = ("policy.pt", "config.yaml", "train_log.csv", "eval_log.csv", "training_curves.png",
            "summary.json")
-ENV_NODES = ("slam", "reward")
+ENV_NODES = ("slam", "reward", "worlds")
 
 
 def run_dir_of(cfg: DictConfig) -> Path:
@@ -78,9 +80,10 @@ def _env_cfg(cfg: DictConfig, extra: dict[str, Any]) -> DictConfig:
     """``cfg`` with the training-only ``slam`` / ``reward`` nodes swapped in."""
     out = OmegaConf.create(OmegaConf.to_container(cfg, resolve=True))
     assert isinstance(out, DictConfig)
-    for key in ENV_NODES:
+    for key in ("slam", "reward"):
         if extra.get(key) is not None:
             out[key] = extra[key]
+    out["train_worlds"] = extra.get("worlds")      # agent.train.worlds (None: cfg.env only)
     return out
 
 
@@ -94,13 +97,21 @@ def build_envs(cfg: DictConfig, knobs: TrainKnobs) -> Any:
         build_slam,
         build_world,
     )
+    from eeslam.world.sampler import plan_sampler
 
+    world = build_world(cfg.env)
+    worlds = cfg.get("train_worlds")
+    node = None if worlds is None else OmegaConf.to_container(worlds, resolve=True)
+    if node is not None and not isinstance(node, dict):
+        raise EeslamInputError(None, "agent.train.worlds", "must be a mapping or null")
+    sampler = plan_sampler(None if node is None else {str(k): v for k, v in node.items()}, world)
     return BatchActiveSlamEnv(
-        knobs.num_envs, build_world(cfg.env), build_sim_config(cfg), build_slam(cfg),
+        knobs.num_envs, world, build_sim_config(cfg), build_slam(cfg),
         build_reward(cfg), build_obs_config(cfg), max_episode_steps=knobs.max_episode_steps,
         map_done_threshold=knobs.map_done_threshold,
         random_start_clearance_m=knobs.random_start_clearance_m,
-        plateau_steps=knobs.plateau_steps, plateau_min_gain=knobs.plateau_min_gain)
+        plateau_steps=knobs.plateau_steps, plateau_min_gain=knobs.plateau_min_gain,
+        world_sampler=sampler)
 
 
 def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]:

@@ -25,6 +25,9 @@ train:
   wall_time_s: null
   collision_window: 100
   max_episode_steps: 1000          # the paper's episode bound C
+  worlds: null                 # per-episode training worlds: null = cfg.env every episode; or
+                               # {fixed_share: 0.5, area_m2: [20, 150]}: cfg.env with that share,
+                               # else a new generated plan (eeslam.world.sampler)
   random_start_clearance_m: 0.3    # random explorable start pose and yaw every episode
   map_done_threshold: 0.95         # stop rule: the run is done at 95 % completeness ...
   plateau_steps: 300               # ... or when completeness rose < plateau_min_gain in 60 s

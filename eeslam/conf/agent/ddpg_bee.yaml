@@ -26,6 +26,9 @@ train:                         # shared knobs: eeslam.training.knobs.TrainKnobs
   wall_time_s: null            # time box of one call (s); null: none
   collision_window: 100        # episodes per collision-rate window (Fig. 7)
   max_episode_steps: 1000      # §4.1.2: an episode ends on collision or after 1000 steps (C)
+  worlds: null                 # per-episode training worlds: null = cfg.env every episode; or
+                               # {fixed_share: 0.5, area_m2: [20, 150]}: cfg.env with that share,
+                               # else a new generated plan (eeslam.world.sampler)
   random_start_clearance_m: 0.3  # each episode starts at a random explorable cell this far from
                                # obstacles, random yaw (ours; null: the world's start every time)
   map_done_threshold: null     # training episodes do not end on map completion

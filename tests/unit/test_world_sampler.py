@@ -1,0 +1,82 @@
+"""Per-episode training worlds: the fixed world or a new generated plan, deterministic per seed."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from eeslam.env.active_slam_env import ActiveSlamEnv
+from eeslam.env.vector import BatchActiveSlamEnv
+from eeslam.errors import EeslamInputError
+from eeslam.world.generate import generated_world
+from eeslam.world.sampler import TRAIN_SEED_LIMIT, PlanSampler, plan_sampler
+
+
+@pytest.fixture(scope="module")
+def fixed():  # type: ignore[no-untyped-def]
+    return generated_world(area_m2=30.0, seed=TRAIN_SEED_LIMIT + 7)   # a stand-in "Env-2"
+
+
+def test_draws_are_deterministic_and_mix_the_fixed_world_with_new_plans(fixed) -> None:  # type: ignore[no-untyped-def]
+    s = PlanSampler(fixed, fixed_share=0.5, area_m2=(20.0, 40.0))
+    names = [s.draw(np.random.default_rng(k)).name for k in range(12)]
+    again = [s.draw(np.random.default_rng(k)).name for k in range(12)]
+    assert names == again
+    n_fixed = names.count(fixed.name)
+    assert 0 < n_fixed < 12 and len(set(names)) > 2
+    plans = [n for n in names if n != fixed.name]
+    assert all(int(n.split("_s")[1]) < TRAIN_SEED_LIMIT for n in plans)   # training seeds only
+    assert all(20.0 <= float(n.split("_a")[1].split("_")[0]) <= 40.0 for n in plans)
+    only_plans = PlanSampler(None, fixed_share=0.0, area_m2=(20.0, 25.0))
+    assert only_plans.draw(np.random.default_rng(0)).name.startswith("gen_a")
+
+
+def test_bad_sampler_settings_name_the_key(fixed) -> None:  # type: ignore[no-untyped-def]
+    with pytest.raises(EeslamInputError, match="fixed_share"):
+        plan_sampler({"fixed_share": 1.5}, fixed)
+    with pytest.raises(EeslamInputError, match="area_m2"):
+        plan_sampler({"area_m2": [10, 500]}, fixed)
+    with pytest.raises(EeslamInputError, match="worlds.bogus"):
+        plan_sampler({"bogus": 1}, fixed)
+    assert plan_sampler(None, fixed) is None
+
+
+def test_each_reset_of_the_env_draws_its_world(fixed) -> None:  # type: ignore[no-untyped-def]
+    sampler = PlanSampler(None, fixed_share=0.0, area_m2=(20.0, 30.0))
+    env = ActiveSlamEnv(fixed, world_sampler=sampler, random_start_clearance_m=0.3,
+                        max_episode_steps=20)
+    env.reset(seed=1)
+    first = env.world.name
+    obs, *_ = env.step(np.array([0.5, 0.0], np.float32))
+    assert obs["map"].shape == env.observation_space["map"].shape
+    env.reset(seed=2)
+    assert env.world.name != first and env.mask.shape == env.world.occupied.shape
+    env.reset(seed=1)
+    assert env.world.name == first                    # the same seed, the same world
+    batch = BatchActiveSlamEnv(2, fixed, world_sampler=sampler, max_episode_steps=5)
+    batch.reset(seed=[3, 4])
+    assert len({e.world.name for e in batch.envs}) == 2
+    for _ in range(6):                                # the autoreset draws new worlds too
+        batch.step(np.tile(np.array([0.3, 0.2], np.float32), (2, 1)))
+    assert all(e.world.name.startswith("gen_a") for e in batch.envs)
+
+
+def test_the_training_config_builds_envs_that_draw_their_worlds() -> None:
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf
+
+    from eeslam.paths import CONF_DIR
+    from eeslam.training.knobs import knobs_from
+    from eeslam.training.run import ENV_NODES, _env_cfg, build_envs
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose("train", overrides=["agent=d3qn_dopt", "agent.train.num_envs=2",
+                                          "agent.train.worlds={fixed_share: 0.0, "
+                                          "area_m2: [20, 30]}"])
+    node = OmegaConf.to_container(cfg.agent.train, resolve=True)
+    assert isinstance(node, dict)
+    extra = {k: node.pop(k) for k in ENV_NODES if k in node}
+    knobs, _ = knobs_from({str(k): v for k, v in node.items()})
+    envs = build_envs(_env_cfg(cfg, extra), knobs)
+    envs.reset(seed=[0, 1])
+    assert all(e.world.name.startswith("gen_a") for e in envs.envs)
