@@ -69,6 +69,8 @@ class Scan:
 
     ``ranges_m`` has shape (n_beams,), float64; beams with no return are ``+inf``.
     Beam ``i`` points at ``angle_min_rad + i * angle_increment_rad`` in the sensor frame.
+    ``too_close`` (optional bool ``(n_beams,)``) marks the ``+inf`` beams whose return was
+    nearer than ``range_min_m`` (REP 117's ``-inf``): blocked, not open. ``None``: unknown.
     """
 
     ranges_m: np.ndarray
@@ -77,6 +79,7 @@ class Scan:
     range_min_m: float
     range_max_m: float
     stamp_s: float = 0.0
+    too_close: np.ndarray | None = None
 
     @property
     def angles_rad(self) -> np.ndarray:

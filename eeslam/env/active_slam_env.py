@@ -171,7 +171,8 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
 
     def _observe(self, scan: Scan) -> dict[str, np.ndarray]:
         self._obs = build_observation(scan.ranges_m, self.sim_cfg.range_max_m, self._prev_action,
-                                      self.slam.occupancy(), self.slam.pose, self.obs_cfg)
+                                      self.slam.occupancy(), self.slam.pose, self.obs_cfg,
+                                      scan.too_close)
         return self._obs
 
     def _info(self, st: SimStep, terms: dict[str, float]) -> dict[str, Any]:

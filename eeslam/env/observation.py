@@ -3,7 +3,9 @@
 ``s_t = (o_t, a_{t-1}, m_t)``: a dict of float32 arrays
 
 * ``"scan"`` ``(n_scan,)``: every ``n_beams // n_scan``-th beam (180 of the LDS-01's 360) divided
-  by ``range_max``; no return → 1.0; values in [0, 1].
+  by ``range_max``; no return → 1.0; values in [0, 1]. A return nearer than the lidar's
+  minimum range (the sensor reports ``+inf``) reads 1.0 too, or 0.0 with
+  ``ObsConfig.too_close = "blocked"`` (blocked, not open).
 * ``"prev_action"`` ``(2,)``: the normalised action executed last (zeros after reset).
 * ``"map"`` ``(1, C, C)``: a robot-centred, heading-aligned crop of the SLAM map at
   ``map_crop_resolution_m``; free 0, occupied 1, unknown (and outside the map) 0.5. Element
@@ -31,10 +33,16 @@ class ObsConfig:
     map_crop_cells: int = 64
     map_crop_resolution_m: float = 0.1
     unknown_value: float = 0.5
+    too_close: str = "open"
+    """a beam nearer than the lidar's minimum range reads ``"open"`` (1, as the sensor's
+    ``+inf``: what the shipped DDPG policy was trained on) or ``"blocked"`` (0)"""
 
     def __post_init__(self) -> None:
         if self.n_scan < 1 or self.map_crop_cells < 1 or not self.map_crop_resolution_m > 0:
             raise ValueError("ObsConfig: n_scan, map_crop_cells and map_crop_resolution_m > 0")
+        if self.too_close not in ("open", "blocked"):
+            raise ValueError(f"ObsConfig: too_close must be 'open' or 'blocked', got "
+                             f"{self.too_close!r}")
 
 
 def observation_space(cfg: ObsConfig) -> spaces.Dict:
@@ -48,9 +56,13 @@ def observation_space(cfg: ObsConfig) -> spaces.Dict:
     })
 
 
-def scan_observation(ranges_m: np.ndarray, range_max_m: float, n_scan: int) -> np.ndarray:
-    """Decimated, normalised scan ``(n_scan,)`` float32 (no return → 1)."""
+def scan_observation(ranges_m: np.ndarray, range_max_m: float, n_scan: int,
+                     blocked: np.ndarray | None = None) -> np.ndarray:
+    """Decimated, normalised scan ``(n_scan,)`` float32 (no return → 1; a beam of the optional
+    bool mask ``blocked`` → 0)."""
     stride = max(ranges_m.shape[0] // n_scan, 1)
+    if blocked is not None and blocked.any():
+        ranges_m = np.where(blocked, 0.0, ranges_m)
     r = np.minimum(ranges_m[::stride][:n_scan] * (1.0 / range_max_m), 1.0)  # inf -> 1
     if r.shape[0] == n_scan:
         return r.astype(np.float32)
@@ -109,10 +121,13 @@ def build_observation(
     occupancy: OccupancyGrid,
     pose_est: Pose2D,
     cfg: ObsConfig,
+    too_close: np.ndarray | None = None,
 ) -> dict[str, np.ndarray]:
-    """Assemble the observation dict (see module docstring)."""
+    """Assemble the observation dict (see module docstring); ``too_close`` is the scan's mask
+    of beams nearer than the minimum range (used when ``cfg.too_close == "blocked"``)."""
+    blocked = too_close if cfg.too_close == "blocked" else None
     return {
-        "scan": scan_observation(ranges_m, range_max_m, cfg.n_scan),
+        "scan": scan_observation(ranges_m, range_max_m, cfg.n_scan, blocked),
         "prev_action": np.asarray(prev_action, dtype=np.float32).reshape(2).copy(),
         "map": map_crop(occupancy.data, occupancy.spec, pose_est, cfg.map_crop_cells,
                         cfg.map_crop_resolution_m, cfg.unknown_value),

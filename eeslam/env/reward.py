@@ -58,11 +58,16 @@ def r1_completeness(
     return float(completeness - completeness_prev)
 
 
-def inf_beam_set(scan_prev: Scan) -> np.ndarray:
+def inf_beam_set(scan_prev: Scan, too_close_open: bool = False) -> np.ndarray:
     """Algorithm 1, lines 7–11: the set ``N`` as a bool mask over the beams of ``scan_prev``
     (``True`` where the beam read ``inf``, i.e. no return within ``range_max``), shape
-    ``(n_beams,)``."""
-    return np.asarray(~np.isfinite(scan_prev.ranges_m))
+    ``(n_beams,)``. A beam whose return was nearer than the minimum range (``Scan.too_close``;
+    the sensor reports ``+inf`` for it too) is not in ``N`` unless ``too_close_open``: the
+    LDS-01's ROS driver reports such a beam as 0, not ``inf``, so the paper's ``N`` left it out."""
+    mask = ~np.isfinite(scan_prev.ranges_m)
+    if not too_close_open and scan_prev.too_close is not None:
+        mask &= ~np.asarray(scan_prev.too_close, dtype=bool)
+    return np.asarray(mask)
 
 
 def heading_beam_index(scan_prev: Scan, dtheta_rad: float) -> int:
@@ -79,6 +84,7 @@ def r2_exploration(
     distance_m: float,
     tau: float,
     tolerance_beams: int = 0,
+    too_close_open: bool = False,
 ) -> float:
     """Eq. 17 / Algorithm 1: ``±τ·|p_t − p_{t−1}|``.
 
@@ -95,13 +101,16 @@ def r2_exploration(
     tolerance_beams
         ``0`` (the paper): only the beam nearest ``ϑ`` counts; ``k > 0``: ``ϑ ∈ N`` when any
         beam within ``±k`` of it read ``inf``.
+    too_close_open
+        See :func:`inf_beam_set` (``False``: driving into a wall nearer than the lidar's
+        minimum range is not "towards open space").
 
     Returns
     -------
     float
         ``+τ·d`` when ``(0° + ϑ) ∈ N``, ``−τ·d`` otherwise.
     """
-    mask = inf_beam_set(scan_prev)
+    mask = inf_beam_set(scan_prev, too_close_open)
     i = heading_beam_index(scan_prev, dtheta_rad)
     n = mask.shape[0]
     window = (i + np.arange(-tolerance_beams, tolerance_beams + 1)) % n
@@ -177,6 +186,9 @@ class BeeReward:
         Angular speed limit that scales the normalised ω.
     tolerance_beams
         See :func:`r2_exploration`.
+    too_close
+        ``"blocked"`` (default): a beam nearer than the lidar's minimum range is not in ``N``;
+        ``"open"``: it is (the sensor's ``+inf``, what the shipped v10 policy trained with).
     """
 
     def __init__(
@@ -199,7 +211,10 @@ class BeeReward:
         heading_source: str = "action",
         w_max_rad_s: float = 2.84,
         tolerance_beams: int = 0,
+        too_close: str = "blocked",
     ) -> None:
+        if too_close not in ("open", "blocked"):
+            raise ValueError(f"too_close must be 'open' or 'blocked', got {too_close!r}")
         if heading_source not in ("action", "pose"):
             raise ValueError(f"heading_source must be 'action' or 'pose', got {heading_source!r}")
         self.weights = {
@@ -219,6 +234,7 @@ class BeeReward:
         self.heading_source = heading_source
         self.w_max_rad_s = float(w_max_rad_s)
         self.tolerance_beams = int(tolerance_beams)
+        self.too_close_open = too_close == "open"
         self._path = np.zeros((0, 2), dtype=np.float64)
         self._n = 0
         self._map_done_paid = False
@@ -261,7 +277,8 @@ class BeeReward:
                 dtheta = float(ctx.action_prev[1]) * self.w_max_rad_s * float(ctx.dt_s)
             else:
                 dtheta = float(wrap_angle(ctx.pose.yaw_rad - ctx.pose_prev.yaw_rad))
-            r2 = r2_exploration(ctx.scan_prev, dtheta, distance_m, self.tau, self.tolerance_beams)
+            r2 = r2_exploration(ctx.scan_prev, dtheta, distance_m, self.tau, self.tolerance_beams,
+                                self.too_close_open)
             earlier = self._path[: max(self._n - self.exclude_recent_steps, 0)]
             r3 = r3_exploitation(p_now, earlier, distance_m, self.rho, self.dis_min_m)
         self._append(p_now)

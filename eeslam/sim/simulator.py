@@ -197,7 +197,8 @@ class Simulator:
             collided = bool(raw_m.min() < cfg.collision_min_range_m)
         scan = Scan(ranges_m=ranges, angle_min_rad=0.0,
                     angle_increment_rad=2.0 * math.pi / cfg.n_beams, range_min_m=cfg.range_min_m,
-                    range_max_m=cfg.range_max_m, stamp_s=self._t_s)
+                    range_max_m=cfg.range_max_m, stamp_s=self._t_s,
+                    too_close=np.asarray(raw_m < cfg.range_min_m))
         return SimStep(
             t_s=self._t_s,
             pose_true=Pose2D.from_array(self._pose_true),

@@ -129,3 +129,21 @@ def test_bee_reward_crash_and_pose_heading() -> None:
     assert t["r1"] == -7.0 and t["r2"] > 0 and r == pytest.approx(-7.0 + t["r2"])
     with pytest.raises(ValueError):
         BeeReward(heading_source="compass")
+
+
+def test_a_too_close_beam_is_blocked_not_open() -> None:
+    """Between the footprint (0.105 m) and the lidar minimum (0.12 m) a wall reads +inf; driving
+    into it must not count as driving towards open space (and the observation reads 0)."""
+    from eeslam.env.observation import scan_observation
+
+    s = _scan([0, 1, 359])
+    close = np.zeros(360, dtype=bool)
+    close[[0, 1, 359]] = True
+    blocked = Scan(s.ranges_m, 0.0, s.angle_increment_rad, 0.12, 3.5, too_close=close)
+    assert not inf_beam_set(blocked).any()
+    assert inf_beam_set(blocked, too_close_open=True)[[0, 1, 359]].all()
+    assert r2_exploration(blocked, 0.0, 0.04, tau=0.5) == pytest.approx(-0.02)
+    assert r2_exploration(s, 0.0, 0.04, tau=0.5) == pytest.approx(0.02)   # no mask: as before
+    obs = scan_observation(blocked.ranges_m, 3.5, 180, close)
+    assert obs[0] == 0.0 and obs[1] == pytest.approx(1.0 / 3.5)
+    assert scan_observation(blocked.ranges_m, 3.5, 180)[0] == 1.0

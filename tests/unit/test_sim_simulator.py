@@ -96,3 +96,14 @@ def test_config_validation_and_yaml() -> None:
         SimConfig(range_min_m=4.0)
     cfg = instantiate(OmegaConf.load(CONF / "sim" / "turtlebot3_burger.yaml"))
     assert cfg == SimConfig()
+
+
+def test_a_wall_nearer_than_the_minimum_range_is_marked_too_close() -> None:
+    """The box room's walls are at x = 0 and 4 m; 0.11 m from the east wall the front beam reads
+    +inf (below the LDS-01's 0.12 m) and the scan marks it too close; the left beam is a return."""
+    sim = Simulator(box_room_world(4.0, 3.0), SimConfig(**EXACT))
+    world_east = float(sim.reset(Pose2D(1.0, 1.5, 0.0), np.random.default_rng(0)).scan.ranges_m[0])
+    st = sim.reset(Pose2D(1.0 + world_east - 0.11, 1.5, 0.0), np.random.default_rng(0))
+    assert np.isposinf(st.scan.ranges_m[0]) and st.scan.too_close is not None
+    assert st.scan.too_close[0] and not st.scan.too_close[90]
+    assert np.isfinite(st.scan.ranges_m[90])

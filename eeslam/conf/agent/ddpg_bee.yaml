@@ -16,6 +16,7 @@ obs:                           # the observation the network was trained on (Eq.
   map_crop_cells: 64
   map_crop_resolution_m: 0.1
   unknown_value: 0.5
+  too_close: open              # v10 was trained with too-close beams reading 1 (open); blocked: 0
 train:                         # shared knobs: eeslam.training.knobs.TrainKnobs
   total_env_steps: 6000000     # Table 2: T = 6e6 time steps
   num_envs: 4                  # BatchActiveSlamEnv copies stepped together

@@ -22,3 +22,5 @@ exclude_recent_steps: 10   # the last 10 path points (2 s) are not "earlier" poi
 heading_source: action     # theta = omega_{t-1} * dt (Algorithm 1 line 14) | pose (yaw change)
 w_max_rad_s: 2.84          # scales the normalised omega (TurtleBot3 Burger, conf/sim)
 tolerance_beams: 0         # 0: only the beam nearest theta decides (0 + theta) in N
+too_close: blocked         # a beam nearer than the lidar minimum (0.12 m) is not in N (the LDS-01
+                           # driver reports it as 0, not inf); open: v10's training reward
