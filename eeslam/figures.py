@@ -122,9 +122,9 @@ def _legend_below(fig: Any, axes: Any, with_map_key: bool = True) -> None:
         for h in map_key_handles():
             handles.append(h)
             labels.append(h.get_label())
-    if handles:
-        fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0),
-                   ncol=min(len(handles), 8))
+    if handles:   # as many columns as the figure's width holds (~1.3 in an entry)
+        ncol = max(1, min(len(handles), int(fig.get_figwidth() / 1.3)))
+        fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=ncol)
 
 
 def _save(fig: Any, path: Path) -> Path:
@@ -141,7 +141,9 @@ def plot_run(path: Path, final_map: OccupancyGrid, traj_true: np.ndarray,
 
     del world  # the map carries its own geometry
     use_style()
-    fig, ax = plt.subplots(figsize=(5, 5.6), layout="constrained")
+    spec = final_map.spec
+    aspect = float(np.clip(spec.height_m / max(spec.width_m, 1e-9), 0.3, 3.0))
+    fig, ax = plt.subplots(figsize=(5.5, 5.5 * aspect + 0.6), layout="constrained")
     draw_map_and_path(ax, final_map, np.asarray(traj_true), phases, traj_est, collisions_xy)
     ax.set_title(title)
     _legend_below(fig, ax)
