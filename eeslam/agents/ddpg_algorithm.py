@@ -12,6 +12,7 @@ The evaluation file is :func:`~eeslam.agents.checkpoint.save_policy`'s, unchange
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +29,7 @@ from eeslam.agents.ddpg import (
     config_from_dict,
     config_to_dict,
 )
-from eeslam.agents.networks import preprocess_obs
+from eeslam.agents.networks import NetConfig, preprocess_obs
 from eeslam.agents.noise import OUNoise
 from eeslam.agents.replay import ReplayBuffer
 from eeslam.errors import EeslamInputError
@@ -77,9 +78,7 @@ class DdpgAlgorithm:
         ss = np.random.SeedSequence(seed)
         self.rngs = dict(zip(("action", "noise", "replay"),
                              (np.random.default_rng(s) for s in ss.spawn(3)), strict=True))
-        k = cfg.net.pooled_cells
-        self.rb = ReplayBuffer(buffer_size, {"scan": (cfg.net.n_scan,), "prev_action": (2,),
-                                             "map": (1, k, k)})
+        self.rb = ReplayBuffer(buffer_size, cfg.net.obs_shapes())
         self.noise = OUNoise((n_env, 2), self.rngs["noise"], noise_sigma, noise_theta,
                              dt=noise_dt)
         self.lo, self.hi = np.array(ACTION_LOW, np.float32), np.array(ACTION_HIGH, np.float32)
@@ -92,7 +91,7 @@ class DdpgAlgorithm:
     def _pre(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         if self._cache is not None and self._cache[0] is obs:   # the batch act() just saw
             return self._cache[1]
-        p = preprocess_obs(obs, self.cfg.net.map_pool)
+        p = preprocess_obs(obs, self.cfg.net)
         self._cache = (obs, p)
         return p
 
@@ -107,7 +106,7 @@ class DdpgAlgorithm:
     def observe(self, obs: dict[str, np.ndarray], next_obs: dict[str, np.ndarray],
                 actions: np.ndarray, rewards: np.ndarray, terminated: np.ndarray,
                 done: np.ndarray) -> None:
-        pnext = preprocess_obs(next_obs, self.cfg.net.map_pool)
+        pnext = preprocess_obs(next_obs, self.cfg.net)
         self.rb.add(self._pre(obs), pnext, actions, rewards, terminated)
         self._cache = None
         self.noise.reset(done)
@@ -135,6 +134,17 @@ class DdpgAlgorithm:
         save_policy(path, self.agent.actor, self.cfg, meta)
 
 
+def net_for_observation(net: NetConfig, obs_space: Any) -> NetConfig:
+    """``net`` with the channel counts, global-view size and extras of the env's observation
+    (the observation config decides them; the network follows)."""
+    glob = obs_space.spaces.get("global_map") if hasattr(obs_space, "spaces") else None
+    extras = obs_space.spaces.get("extras") if hasattr(obs_space, "spaces") else None
+    return replace(net, map_channels=int(obs_space["map"].shape[0]),
+                   global_channels=0 if glob is None else int(glob.shape[0]),
+                   global_cells=0 if glob is None else int(glob.shape[-1]),
+                   n_extras=0 if extras is None else int(extras.shape[0]))
+
+
 def build(node: dict[str, Any], knobs: TrainKnobs, envs: Any, seed: int,
           device: torch.device) -> DdpgAlgorithm:
     """``agent.algorithm`` of ``ddpg_bee`` (CPU: the networks are small; ``device`` unused)."""
@@ -147,6 +157,7 @@ def build(node: dict[str, Any], knobs: TrainKnobs, envs: Any, seed: int,
         if n_scan != cfg.net.n_scan or cells != cfg.net.map_cells:
             raise EeslamInputError(None, "agent.obs", f"scan {n_scan} / map {cells} cells != "
                                    f"network {cfg.net.n_scan} / {cfg.net.map_cells}")
+        cfg = replace(cfg, net=net_for_observation(cfg.net, obs_space))
     noise = dict(node.get("noise") or {})
     return DdpgAlgorithm(cfg, int(knobs.num_envs), seed, int(node.get("buffer_size", 100_000)),
                          float(noise.get("sigma", 0.15)), float(noise.get("theta", 0.15)),

@@ -46,37 +46,62 @@ class NetConfig:
     """size of the map embedding"""
     hidden: int = 256
     """width of the hidden layers"""
+    map_channels: int = 1
+    """channels of the local map (1: the single-channel map; more: binary map layers)"""
+    map_pool_mode: str = "mean"
+    """how the crop is pooled by ``map_pool``: ``"mean"`` (v10) or ``"max"`` (map layers: a
+    one-cell wall or frontier survives pooling)"""
+    global_channels: int = 0
+    """channels of the global view (0: none)"""
+    global_cells: int = 0
+    """side of the global view (cells)"""
+    n_extras: int = 0
+    """scalars of ``"extras"`` (completeness, phase) joining the scan MLP"""
 
     @property
     def pooled_cells(self) -> int:
         return self.map_cells // self.map_pool
 
+    def obs_shapes(self) -> dict[str, tuple[int, ...]]:
+        """Per-key shapes of one preprocessed observation (what the replay stores)."""
+        k = self.pooled_cells
+        out: dict[str, tuple[int, ...]] = {"scan": (self.n_scan,), "prev_action": (self.n_action,),
+                                           "map": (self.map_channels, k, k)}
+        if self.global_channels:
+            out["global_map"] = (self.global_channels, self.global_cells, self.global_cells)
+        if self.n_extras:
+            out["extras"] = (self.n_extras,)
+        return out
 
-def preprocess_obs(obs: dict[str, np.ndarray], map_pool: int) -> dict[str, np.ndarray]:
+
+def preprocess_obs(obs: dict[str, np.ndarray], net: NetConfig) -> dict[str, np.ndarray]:
     """Batch an env observation for the networks.
 
     Parameters
     ----------
     obs
-        ``"scan"`` (B, n) or (n,), ``"prev_action"`` (B, 2) or (2,), ``"map"`` (B, 1, C, C) or
-        (1, C, C); float32.
-    map_pool
-        Pooling factor ``p`` (``C`` must be divisible by it).
+        ``"scan"`` (B, n) or (n,), ``"prev_action"`` (B, 2) or (2,), ``"map"`` (B, L, C, C) or
+        (L, C, C); optional ``"global_map"`` (B, L', g, g) and ``"extras"`` (B, e); float32.
+    net
+        The network config: ``map_pool`` ``p`` (``C`` must be divisible by it) and
+        ``map_pool_mode``; the optional keys are kept when the network reads them.
 
     Returns
     -------
     dict
-        float32 ``"scan"`` (B, n), ``"prev_action"`` (B, 2), ``"map"`` (B, 1, C/p, C/p).
+        float32 ``"scan"`` (B, n), ``"prev_action"`` (B, 2), ``"map"`` (B, L, C/p, C/p) and the
+        optional keys unchanged.
     """
-    scan = np.asarray(obs["scan"], dtype=np.float32)
-    prev = np.asarray(obs["prev_action"], dtype=np.float32)
-    m = np.asarray(obs["map"], dtype=np.float32)
-    if scan.ndim == 1:
-        scan, prev, m = scan[None], prev[None], m[None]
+    single = np.asarray(obs["scan"]).ndim == 1
+    out = {key: np.asarray(obs[key], dtype=np.float32)[None] if single
+           else np.asarray(obs[key], dtype=np.float32) for key in net.obs_shapes()}
+    m, p = out["map"], net.map_pool
     b, ch, c, _ = m.shape
-    k = c // map_pool
-    pooled = m.reshape(b, ch, k, map_pool, k, map_pool).mean(axis=(3, 5), dtype=np.float32)
-    return {"scan": scan, "prev_action": prev, "map": pooled}
+    k = c // p
+    blocks = m.reshape(b, ch, k, p, k, p)
+    out["map"] = (blocks.max(axis=(3, 5)) if net.map_pool_mode == "max"
+                  else blocks.mean(axis=(3, 5), dtype=np.float32))
+    return out
 
 
 class PatchConv(nn.Module):
@@ -112,18 +137,37 @@ class StateEncoder(nn.Module):
         if side % (k1 * k2) != 0:
             raise ValueError(f"pooled map side {side} is not divisible by {k1} * {k2}")
         out_side = side // (k1 * k2)
-        self.conv1 = PatchConv(1, c1, k1)
+        self.conv1 = PatchConv(cfg.map_channels, c1, k1)
         self.conv2 = PatchConv(c1, c2, k2)
         self.map_fc = nn.Linear(c2 * out_side * out_side, cfg.map_features)
-        self.mlp = nn.Sequential(nn.Linear(cfg.n_scan + cfg.n_action, cfg.hidden), nn.ReLU())
+        self.mlp = nn.Sequential(nn.Linear(cfg.n_scan + cfg.n_action + cfg.n_extras,
+                                           cfg.hidden), nn.ReLU())
         self.out_features = cfg.hidden + cfg.map_features
+        self.n_extras = cfg.n_extras
+        self.global_net: nn.ModuleDict | None = None
+        if cfg.global_channels:           # the same two patch convolutions over the global view
+            if cfg.global_cells % (k1 * k2) != 0:
+                raise ValueError(f"global view side {cfg.global_cells} is not divisible by "
+                                 f"{k1} * {k2}")
+            g_side = cfg.global_cells // (k1 * k2)
+            self.global_net = nn.ModuleDict({
+                "conv1": PatchConv(cfg.global_channels, c1, k1), "conv2": PatchConv(c1, c2, k2),
+                "fc": nn.Linear(c2 * g_side * g_side, cfg.map_features)})
+            self.out_features += cfg.map_features
 
     def forward(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
-        vec = torch.cat([obs["scan"], obs["prev_action"]], dim=-1)
+        parts = [obs["scan"], obs["prev_action"]]
+        if self.n_extras:
+            parts.append(obs["extras"])
         x = obs["map"].permute(0, 2, 3, 1)
         x = torch.relu(self.conv2(torch.relu(self.conv1(x))))
-        m = torch.relu(self.map_fc(x.flatten(1)))
-        return torch.cat([self.mlp(vec), m], dim=-1)
+        feats = [self.mlp(torch.cat(parts, dim=-1)), torch.relu(self.map_fc(x.flatten(1)))]
+        if self.global_net is not None:
+            g = self.global_net
+            y = obs["global_map"].permute(0, 2, 3, 1)
+            y = torch.relu(g["conv2"](torch.relu(g["conv1"](y))))
+            feats.append(torch.relu(g["fc"](y.flatten(1))))
+        return torch.cat(feats, dim=-1)
 
 
 def _init_last(layer: nn.Linear, bound: float = 3e-3) -> None:

@@ -72,7 +72,8 @@ class DdpgPolicy:
 
     def _check(self, obs: dict[str, np.ndarray]) -> None:
         net = self.cfg.net
-        for key in ("scan", "prev_action", "map"):
+        shapes = net.obs_shapes()
+        for key in shapes:
             if key not in obs:
                 raise EeslamInputError(self.checkpoint, f"obs.{key}", "missing from observation")
         if obs["scan"].shape[-1] != net.n_scan:
@@ -82,11 +83,19 @@ class DdpgPolicy:
             raise EeslamInputError(self.checkpoint, "net.map_cells",
                                    f"trained on {net.map_cells}-cell crops, env gives "
                                    f"{obs['map'].shape}")
+        if obs["map"].shape[-3] != net.map_channels:
+            raise EeslamInputError(self.checkpoint, "net.map_channels",
+                                   f"trained on {net.map_channels} map channels, env gives "
+                                   f"{obs['map'].shape}")
+        for key in ("global_map", "extras"):
+            if key in shapes and tuple(obs[key].shape[-len(shapes[key]):]) != shapes[key]:
+                raise EeslamInputError(self.checkpoint, f"obs.{key}", f"trained on shape "
+                                       f"{shapes[key]}, env gives {obs[key].shape}")
 
     def act(self, inp: PolicyInput) -> Decision:
         """``μ(s_t)`` for the observation in ``inp`` plus the phase label."""
         self._check(inp.obs)
-        x = preprocess_obs(inp.obs, self.cfg.net.map_pool)
+        x = preprocess_obs(inp.obs, self.cfg.net)
         with torch.no_grad():
             t = {k: torch.from_numpy(v) for k, v in x.items()}
             action = self.actor(t).numpy()[0].astype(np.float32)

@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from eeslam.env.map_layers import mark_visited
 from eeslam.env.observation import ObsConfig, build_observation, observation_space
 from eeslam.env.reward_base import CompletenessGainReward, RewardContext, RewardFn
 from eeslam.errors import EeslamInputError
@@ -144,6 +145,8 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._last: SimStep | None = None
         self._obs: dict[str, np.ndarray] = {}
         self._completeness = 0.0
+        self._visited: np.ndarray | None = None     # the "visited" map layer (world grid)
+        self._phase_exploit = False                 # the "phase" extra (sticky per episode)
 
     # -- helpers -----------------------------------------------------------------------------
     def _set_world(self, world: World, cast_grid: CastGrid | None = None,
@@ -170,9 +173,20 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         return completeness(self.slam.occupancy(), self.mask, self.completeness_count)
 
     def _observe(self, scan: Scan) -> dict[str, np.ndarray]:
+        cfg = self.obs_cfg
+        visited = None
+        if "visited" in cfg.map_channels:           # the path so far, at the pose estimate
+            spec = self.world.spec
+            if self._visited is None or self._visited.shape != spec.shape:
+                self._visited = np.zeros(spec.shape, dtype=bool)
+            mark_visited(self._visited, spec, self.slam.pose)
+            visited = self._visited
+        if self._completeness >= cfg.phase_threshold:
+            self._phase_exploit = True
         self._obs = build_observation(scan.ranges_m, self.sim_cfg.range_max_m, self._prev_action,
-                                      self.slam.occupancy(), self.slam.pose, self.obs_cfg,
-                                      scan.too_close)
+                                      self.slam.occupancy(), self.slam.pose, cfg,
+                                      scan.too_close, visited, self._completeness,
+                                      float(self._phase_exploit))
         return self._obs
 
     def _info(self, st: SimStep, terms: dict[str, float]) -> dict[str, Any]:
@@ -218,6 +232,9 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._last = st
         self._completeness = self._completeness_now()
         self._plateau_ref = (self._completeness, 0)
+        self._phase_exploit = False
+        if self._visited is not None:
+            self._visited[:] = False
         self._path_xy = [(st.pose_true.x_m, st.pose_true.y_m)]
         if self.render_mode == "human":
             self.render()

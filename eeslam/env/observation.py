@@ -11,6 +11,10 @@
   ``map_crop_resolution_m``; free 0, occupied 1, unknown (and outside the map) 0.5. Element
   ``[0, i, j]`` samples (nearest cell) the point at robot-frame coordinates
   ``x_fwd = (i + 0.5 - C/2) * res``, ``y_left = (j + 0.5 - C/2) * res`` of the pose estimate.
+  With ``ObsConfig.map_channels`` set, ``(L, C, C)`` binary layers instead (free, occupied,
+  unknown, frontier, visited; :mod:`eeslam.env.map_layers`), outside the map 0.
+* ``"global_map"`` ``(L + 1, g, g)`` (``global_cells > 0``): the whole map's layers max-pooled
+  plus the robot's block; ``"extras"`` (``extras``): completeness and phase.
 """
 
 from __future__ import annotations
@@ -36,24 +40,55 @@ class ObsConfig:
     too_close: str = "open"
     """a beam nearer than the lidar's minimum range reads ``"open"`` (1, as the sensor's
     ``+inf``: what the shipped DDPG policy was trained on) or ``"blocked"`` (0)"""
+    map_channels: tuple[str, ...] = ()
+    """``()``: the single-channel map (unknown 0.5); else ``"map"`` holds these layers of
+    :data:`eeslam.env.map_layers.LAYERS` (binary, max over each crop cell)"""
+    global_cells: int = 0
+    """``> 0``: ``"global_map"`` ``(len(map_channels) + 1, g, g)``, the whole map max-pooled,
+    plus the robot's block (needs ``map_channels``)"""
+    extras: tuple[str, ...] = ()
+    """scalars in ``"extras"``: ``"completeness"`` (0–1) and ``"phase"`` (0 explore, 1 once
+    completeness reached ``phase_threshold``)"""
+    phase_threshold: float = 0.95
 
     def __post_init__(self) -> None:
+        from eeslam.env.map_layers import LAYERS
+
+        object.__setattr__(self, "map_channels", tuple(str(c) for c in self.map_channels))
+        object.__setattr__(self, "extras", tuple(str(c) for c in self.extras))
         if self.n_scan < 1 or self.map_crop_cells < 1 or not self.map_crop_resolution_m > 0:
             raise ValueError("ObsConfig: n_scan, map_crop_cells and map_crop_resolution_m > 0")
         if self.too_close not in ("open", "blocked"):
             raise ValueError(f"ObsConfig: too_close must be 'open' or 'blocked', got "
                              f"{self.too_close!r}")
+        bad = [c for c in self.map_channels if c not in LAYERS]
+        if bad or len(set(self.map_channels)) != len(self.map_channels):
+            raise ValueError(f"ObsConfig: map_channels must be distinct names of {LAYERS}, got "
+                             f"{list(self.map_channels)}")
+        if self.global_cells < 0 or (self.global_cells and not self.map_channels):
+            raise ValueError("ObsConfig: global_cells must be >= 0 and needs map_channels")
+        bad = [e for e in self.extras if e not in ("completeness", "phase")]
+        if bad:
+            raise ValueError(f"ObsConfig: extras must be 'completeness' / 'phase', got {bad}")
 
 
 def observation_space(cfg: ObsConfig) -> spaces.Dict:
     """The float32 ``gymnasium.spaces.Dict`` matching :func:`build_observation`."""
     c = cfg.map_crop_cells
-    return spaces.Dict({
+    out: dict[str, spaces.Space] = {  # type: ignore[type-arg]
         "scan": spaces.Box(0.0, 1.0, shape=(cfg.n_scan,), dtype=np.float32),
         "prev_action": spaces.Box(np.array([0.0, -1.0], dtype=np.float32),
                                   np.array([1.0, 1.0], dtype=np.float32), dtype=np.float32),
-        "map": spaces.Box(0.0, 1.0, shape=(1, c, c), dtype=np.float32),
-    })
+        "map": spaces.Box(0.0, 1.0, shape=(max(len(cfg.map_channels), 1), c, c),
+                          dtype=np.float32),
+    }
+    if cfg.global_cells:
+        g = cfg.global_cells
+        out["global_map"] = spaces.Box(0.0, 1.0, shape=(len(cfg.map_channels) + 1, g, g),
+                                       dtype=np.float32)
+    if cfg.extras:
+        out["extras"] = spaces.Box(0.0, 1.0, shape=(len(cfg.extras),), dtype=np.float32)
+    return spaces.Dict(out)
 
 
 def scan_observation(ranges_m: np.ndarray, range_max_m: float, n_scan: int,
@@ -122,13 +157,32 @@ def build_observation(
     pose_est: Pose2D,
     cfg: ObsConfig,
     too_close: np.ndarray | None = None,
+    visited: np.ndarray | None = None,
+    completeness: float = 0.0,
+    phase: float = 0.0,
 ) -> dict[str, np.ndarray]:
     """Assemble the observation dict (see module docstring); ``too_close`` is the scan's mask
-    of beams nearer than the minimum range (used when ``cfg.too_close == "blocked"``)."""
+    of beams nearer than the minimum range (used when ``cfg.too_close == "blocked"``),
+    ``visited`` the bool grid of the path so far (the ``"visited"`` layer), ``completeness`` and
+    ``phase`` the ``"extras"``."""
+    from eeslam.env.map_layers import crop_layers, global_view
+
     blocked = too_close if cfg.too_close == "blocked" else None
-    return {
+    out = {
         "scan": scan_observation(ranges_m, range_max_m, cfg.n_scan, blocked),
         "prev_action": np.asarray(prev_action, dtype=np.float32).reshape(2).copy(),
-        "map": map_crop(occupancy.data, occupancy.spec, pose_est, cfg.map_crop_cells,
-                        cfg.map_crop_resolution_m, cfg.unknown_value),
     }
+    if not cfg.map_channels:
+        out["map"] = map_crop(occupancy.data, occupancy.spec, pose_est, cfg.map_crop_cells,
+                              cfg.map_crop_resolution_m, cfg.unknown_value)
+    else:
+        seen = visited if visited is not None else np.zeros(occupancy.data.shape, dtype=bool)
+        out["map"] = crop_layers(occupancy.data, seen, cfg.map_channels, occupancy.spec,
+                                 pose_est, cfg.map_crop_cells, cfg.map_crop_resolution_m)
+        if cfg.global_cells:
+            out["global_map"] = global_view(occupancy.data, seen, cfg.map_channels,
+                                            occupancy.spec, pose_est, cfg.global_cells)
+    if cfg.extras:
+        vals = {"completeness": completeness, "phase": phase}
+        out["extras"] = np.array([vals[e] for e in cfg.extras], dtype=np.float32)
+    return out

@@ -140,9 +140,14 @@ def test_patch_conv_equals_conv2d() -> None:
 def test_preprocess_pools_the_map() -> None:
     m = np.zeros((1, 64, 64), np.float32)
     m[0, :4, :4] = 1.0
-    out = preprocess_obs({"scan": np.ones(180), "prev_action": np.zeros(2), "map": m}, 4)
+    out = preprocess_obs({"scan": np.ones(180), "prev_action": np.zeros(2), "map": m},
+                         NetConfig(map_pool=4))
     assert out["map"].shape == (1, 1, 16, 16) and out["scan"].shape == (1, 180)
     assert out["map"][0, 0, 0, 0] == 1.0 and out["map"].sum() == 1.0
+    m[0, 4, 4] = 1.0                   # one cell: averaged away by "mean", kept by "max"
+    layers = preprocess_obs({"scan": np.ones(180), "prev_action": np.zeros(2), "map": m},
+                            NetConfig(map_pool=4, map_pool_mode="max"))
+    assert layers["map"][0, 0, 1, 1] == 1.0
 
 
 def test_ou_noise_is_seeded_mean_reverting_and_resettable() -> None:
