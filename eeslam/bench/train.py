@@ -11,6 +11,9 @@ of its training config, with :func:`~eeslam.training.harness.train_run`:
   stepped in a forked process while the learner updates);
 * ``env_only_steps_per_s``: the batched envs under random actions, no learning (the ceiling).
 
+Every learner starts with its replay already holding ``buffer_size`` (capped at 10^5 here)
+transitions, as late in a long run: sampling from a near-empty buffer flatters it.
+
 ``speedup_vs_reference`` = ``train_steps_per_s / reference_steps_per_s``; ``meets_target``
 compares with the issue's targets (DDPG ≥ 1,200, D3QN ≥ 2,000 env steps/s on this 2-core CPU).
 Writes ``results/bench/train.json`` atomically and returns the dict. The machine is shared:
@@ -33,6 +36,7 @@ from omegaconf import OmegaConf
 from eeslam.paths import CONF_DIR, REPO_ROOT
 
 TARGETS = {"ddpg_bee": 1200.0, "d3qn_dopt": 2000.0}
+BENCH_BUFFER = 100_000
 
 
 def _setup(agent: str) -> tuple[Any, Any, dict[str, Any], dict[str, Any]]:
@@ -47,8 +51,9 @@ def _setup(agent: str) -> tuple[Any, Any, dict[str, Any], dict[str, Any]]:
     assert isinstance(node, dict)
     extra = {k: node.pop(k) for k in ENV_NODES if k in node}
     knobs, algo_node = knobs_from({str(k): v for k, v in node.items()})
-    if "buffer_size" in algo_node:
-        algo_node["buffer_size"] = 100_000      # the bench fills far less than that
+    for node in (algo_node, algo_node.get("d3qn") or {}):
+        if "buffer_size" in node:
+            node["buffer_size"] = BENCH_BUFFER    # filled before timing (_prefill)
     return _env_cfg(cfg, extra), knobs, algo_node, {"agent": agent}
 
 
@@ -73,10 +78,25 @@ def _measure(agent: str, num_envs: int | None, utd: float | None, env_steps: int
         envs = WorkerEnvs(envs)
     algo = get_method(str(ecfg.agent.algorithm))(algo_node, knobs=knobs, envs=envs, seed=0,
                                                  device=torch.device("cpu"))
+    _prefill(algo, envs, BENCH_BUFFER)
     with tempfile.TemporaryDirectory() as tmp:
         s = train_run(envs, algo, knobs, Path(tmp), seed=0)
     envs.close()
     return float(s["env_steps_per_s"])
+
+
+def _prefill(algo: Any, envs: Any, n: int) -> None:
+    """Fill the replay with ``n`` stored transitions first, so that sampling and priority
+    updates cost what they cost late in a long run (a near-empty buffer flatters them)."""
+    space = envs.single_observation_space
+    space.seed(0)
+    rng = np.random.default_rng(0)
+    b = int(envs.num_envs)
+    obs = {k: np.stack([space[k].sample() for _ in range(b)]) for k in space.spaces}
+    zeros = np.zeros(b, dtype=bool)
+    for _ in range(n // b):
+        acts = algo.warmup_act(b)
+        algo.observe(obs, obs, acts, rng.standard_normal(b).astype(np.float32), zeros, zeros)
 
 
 def _env_only(agent: str, seconds: float) -> float:
