@@ -7,7 +7,7 @@
   the exploitation phase of a two-phase method in orange) over each method's map;
 * :func:`figure_evo` — per environment, ground truth vs. SLAM estimate drawn with evo's plotting;
 * :func:`figure_collision_rate` — Fig. 7: collision rate over training episodes from the shipped
-  training logs (``results/checkpoints/<agent>/train_log.csv``);
+  training logs (``eeslam/checkpoints/<agent>/train_log.csv``, package data);
 * :func:`eeslam.report.curve_figures.figure_completeness` — completeness against time and path
   length per method and environment, 95 % bands over seeds (from ``steps.csv``).
 
@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from eeslam.metrics.tum import read_tum
+from eeslam.paths import CHECKPOINTS_DIR
 from eeslam.recording import atomic_write_json, is_finished, read_map
 from eeslam.report.style import map_key_handles, save_figure, use_style
 from eeslam.types import OccupancyGrid
@@ -417,7 +418,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m eeslam.figures")
     parser.add_argument("results_dir", type=Path)
     parser.add_argument("--out", type=Path, default=Path("paper_tables"))
-    parser.add_argument("--checkpoints", type=Path, default=Path("results/checkpoints"))
+    parser.add_argument("--checkpoints", type=Path, default=CHECKPOINTS_DIR,
+                        help="folder of <agent>/train_log.csv (default: the shipped ones)")
     parser.add_argument("--videos", type=Path, default=None,
                         help="folder searched for episode.mp4/gif (default: RESULTS_DIR)")
     args = parser.parse_args(argv)

@@ -35,7 +35,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import CHECKPOINTS_DIR, REPO_ROOT
 from eeslam.recording import atomic_write_text, failure_reason, git_sha, is_finished
 
 
@@ -197,7 +197,7 @@ def run_pipeline(experiment: str = "paper", seeds: int | None = None, workers: i
             f"+experiment={experiment}", "experiment_name=video", "env=env1", "method=Ours",
             "seed=0", "video=true", "progress=false", f"results_root={results_root}"], None))
     stages.append(_python_module_stage("figures", "eeslam.figures", [
-        str(results), "--out", str(out), "--checkpoints", str(results_root / "checkpoints"),
+        str(results), "--out", str(out), "--checkpoints", str(CHECKPOINTS_DIR),
         "--videos", str(results_root / "video")], None))
     t0 = time.perf_counter()
     argv = "make tables" if os.environ.get("MAKELEVEL") else "python -m eeslam.make_tables"

@@ -7,23 +7,15 @@ checkpoint written by the shared harness (:mod:`baselines.d3qn.algorithm`,
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import torch
 
 from baselines.d3qn.checkpoint import load_qnet
 from baselines.d3qn.networks import action_table, downsample_scan
 from eeslam.errors import EeslamInputError
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import resolve_path
 from eeslam.policy import Decision, PolicyInput
 from eeslam.world.base import World
-
-
-def resolve_checkpoint(path: str | Path) -> Path:
-    """An absolute checkpoint path (relative paths are taken from the repository root)."""
-    p = Path(path)
-    return p if p.is_absolute() else REPO_ROOT / p
 
 
 class D3QNPolicy:
@@ -32,7 +24,8 @@ class D3QNPolicy:
     Parameters
     ----------
     checkpoint
-        Path of a ``policy.pt`` (relative to the repository root unless absolute).
+        Path of a ``policy.pt`` (``pkg://eeslam/...``: package data, see
+        :func:`eeslam.paths.resolve_path`).
     epsilon
         Probability of a uniformly random action at evaluation (0 = greedy).
     done_threshold, plateau_steps, plateau_min_gain
@@ -43,12 +36,12 @@ class D3QNPolicy:
 
     name = "d3qn_dopt"
 
-    def __init__(self, checkpoint: str = "results/checkpoints/d3qn_dopt/policy.pt",
+    def __init__(self, checkpoint: str = "pkg://eeslam/checkpoints/d3qn_dopt/policy.pt",
                  epsilon: float = 0.0, done_threshold: float | None = None,
                  plateau_steps: int | None = None, plateau_min_gain: float = 0.01) -> None:
         if not 0.0 <= epsilon <= 1.0:
             raise EeslamInputError(None, "agent.epsilon", f"must be in [0, 1], got {epsilon}")
-        self.checkpoint = resolve_checkpoint(checkpoint)
+        self.checkpoint = resolve_path(checkpoint, "checkpoint")
         self.net, self.model_cfg, _ = load_qnet(self.checkpoint)
         self.epsilon = float(epsilon)
         self.done_threshold = done_threshold

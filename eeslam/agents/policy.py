@@ -9,26 +9,15 @@ noise) and labels the two phases of Table 4: ``"explore"`` until the grid comple
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import torch
 
 from eeslam.agents.checkpoint import load_policy
 from eeslam.agents.networks import preprocess_obs
 from eeslam.errors import EeslamInputError
-from eeslam.paths import REPO_ROOT
+from eeslam.paths import resolve_path
 from eeslam.policy import Decision, PolicyInput
 from eeslam.world.base import World
-
-
-def resolve_checkpoint(path: str | Path) -> Path:
-    """A relative ``path`` is looked up in the working directory, then in the repository."""
-    p = Path(path)
-    if p.is_absolute() or p.exists():
-        return p
-    in_repo = REPO_ROOT / p
-    return in_repo if in_repo.exists() else p
 
 
 class DdpgPolicy:
@@ -50,13 +39,13 @@ class DdpgPolicy:
 
     def __init__(
         self,
-        checkpoint: str = "results/checkpoints/ddpg_bee/policy.pt",
+        checkpoint: str = "pkg://eeslam/checkpoints/ddpg_bee/policy.pt",
         explore_threshold: float = 0.95,
         exploit_done_threshold: float = 0.99,
         exploit_max_steps: int | None = 1000,
     ) -> None:
         torch.set_num_threads(1)
-        self.checkpoint = resolve_checkpoint(checkpoint)
+        self.checkpoint = resolve_path(checkpoint, "checkpoint")
         self.actor, self.cfg, self.meta = load_policy(self.checkpoint)
         self.explore_threshold = float(explore_threshold)
         self.exploit_done_threshold = float(exploit_done_threshold)

@@ -6,10 +6,10 @@ Examples
     the paper's agent in Env-2, run folder ``results/train/ddpg_bee/seed=0``; run it again to
     resume after an interruption;
 ``eeslam-train agent=ddpg_bee env=env2 agent.train.total_env_steps=2000000 \
-agent.train.ship_dir=results/checkpoints/ddpg_bee``
+agent.train.ship_dir=pkg://eeslam/checkpoints/ddpg_bee``
     a run of 2·10⁶ env steps, its outputs copied to the shipped checkpoint folder when it
     finishes (``agent.train.wall_time_s`` adds a time box per call; the run resumes exactly);
-``eeslam-train agent=d3qn_dopt agent.train.ship_dir=results/checkpoints/d3qn_dopt``
+``eeslam-train agent=d3qn_dopt agent.train.ship_dir=pkg://eeslam/checkpoints/d3qn_dopt``
     the DDS baseline as shipped (Env-2, 10⁶ env steps).
 
 Both agents run on the one harness (:mod:`eeslam.training`); resuming a folder with other

@@ -9,7 +9,8 @@
 3. Build the batched training envs, the validation envs and ``cfg.agent.algorithm`` (a dotted
    path to ``build(node, knobs, envs, seed, device) -> Algorithm``), run
    :func:`~eeslam.training.harness.train_run`, draw the curves, write ``summary.json`` and, when
-   the run is finished and ``ship_dir`` is set, copy :data:`SHIPPED` there.
+   the run is finished and ``ship_dir`` is set, copy :data:`SHIPPED` there (``pkg://eeslam/…``:
+   into the package, :func:`eeslam.paths.resolve_path`).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from eeslam.identity import (
     settings_of,
     stored_settings,
 )
+from eeslam.paths import resolve_path
 from eeslam.training.curves import plot_training_curves
 from eeslam.training.harness import CHECKPOINT, train_run
 from eeslam.training.knobs import RESUMABLE_KEYS, TrainKnobs, knobs_from
@@ -179,7 +181,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
                    overrides=_overrides(), validation=[n for n, _ in eval_envs])
     atomic_write_json(out_dir / "summary.json", summary)
     if knobs.ship_dir and summary["finished"]:
-        dest = Path(knobs.ship_dir)
+        dest = resolve_path(knobs.ship_dir, "agent.train.ship_dir")
         dest.mkdir(parents=True, exist_ok=True)
         for name in SHIPPED:
             shutil.copy2(out_dir / name, dest / name)

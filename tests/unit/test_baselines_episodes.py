@@ -14,6 +14,7 @@ from baselines.frontier.policy import FrontierExplorer
 from baselines.mc.policy import ManualControlPolicy
 from eeslam.errors import EeslamInputError
 from eeslam.factory import build_env, build_policy
+from eeslam.paths import CHECKPOINTS_DIR
 from eeslam.rollout import run_episode
 from eeslam.types import GridSpec, Pose2D
 from eeslam.world.base import World
@@ -134,11 +135,9 @@ def test_bad_d3qn_checkpoint_is_a_clear_error(tmp_path: Path) -> None:
 
 
 def test_shipped_checkpoint_loads_and_acts() -> None:
-    shipped = CONF.parents[1] / "results" / "checkpoints" / "d3qn_dopt" / "policy.pt"
-    if not shipped.is_file():
-        pytest.skip("no shipped DDS checkpoint in this checkout")
     cfg = _cfg("env=env1", "agent=d3qn_dopt", "max_steps=20")
     policy = build_policy(cfg)
+    assert policy.checkpoint == CHECKPOINTS_DIR / "d3qn_dopt" / "policy.pt"  # type: ignore[attr-defined]
     assert policy.model_cfg == D3QNModelConfig()  # type: ignore[attr-defined]
     rec = run_episode(build_env(cfg), policy, np.random.default_rng(0), 20)
     assert 0 < len(rec.steps) <= 20

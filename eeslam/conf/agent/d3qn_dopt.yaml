@@ -1,14 +1,14 @@
 # DDS: dueling double DQN + prioritised replay + D-optimality reward (Placed & Castellanos 2020).
 # Evaluation loads `checkpoint` (baselines.d3qn.policy.D3QNPolicy) with the stop rule below.
 # Trained by the shared harness (eeslam.training) with ONE command:
-#   eeslam-train agent=d3qn_dopt agent.train.ship_dir=results/checkpoints/d3qn_dopt
+#   eeslam-train agent=d3qn_dopt agent.train.ship_dir=pkg://eeslam/checkpoints/d3qn_dopt
 # (Env-2, as the paper; oracle mapping whose pose covariance is the last scan's Fisher
 # information, D-optimality reward with eta calibrated to that D; docs/ASSUMPTIONS.md
 # "DDS as a trained baseline").
 _target_: baselines.d3qn.policy.D3QNPolicy
 name: d3qn_dopt
 method: DDS
-checkpoint: results/checkpoints/d3qn_dopt/policy.pt
+checkpoint: pkg://eeslam/checkpoints/d3qn_dopt/policy.pt
 epsilon: 0.0
 done_threshold: ${agent.train.map_done_threshold}     # the stop rule DDS is trained with
 plateau_steps: ${agent.train.plateau_steps}

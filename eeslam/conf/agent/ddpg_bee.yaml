@@ -4,7 +4,7 @@
 _target_: eeslam.agents.policy.DdpgPolicy
 name: ddpg_bee
 method: Ours
-checkpoint: results/checkpoints/ddpg_bee/policy.pt
+checkpoint: pkg://eeslam/checkpoints/ddpg_bee/policy.pt
 explore_threshold: 0.95        # exploration phase ends at this completeness (§3.2.1's 95 %)
 exploit_done_threshold: 0.99   # exploitation phase ends the run at this completeness ...
 exploit_max_steps: 1000        # ... or after this many control steps in that phase (C = 1000)
