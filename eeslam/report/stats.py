@@ -1,5 +1,10 @@
 """Small-sample statistics for tables and claims: t-based 95 % intervals and a seeded bootstrap.
 
+The intervals are scipy's (``scipy.stats.t.interval``, ``scipy.stats.ttest_ind(...,
+equal_var=False).confidence_interval``, ``scipy.stats.bootstrap(method="percentile")``); what
+stays here is the harness's policy around them: ``nan`` for fewer than two samples or any
+non-finite one, and a statistic written over the *group means*.
+
 >>> m, h = mean_ci95([1.0, 2.0, 3.0])
 >>> round(m, 3), round(h, 3)
 (2.0, 2.484)
@@ -7,6 +12,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -27,8 +33,11 @@ def mean_ci95(x: Sequence[float] | np.ndarray) -> tuple[float, float]:
     m = float(np.mean(a))
     if a.size < 2:
         return m, float("nan")
-    sem = float(np.std(a, ddof=1)) / np.sqrt(a.size)
-    return m, float(stats.t.ppf(0.975, a.size - 1) * sem)
+    sem = float(stats.sem(a))
+    if sem == 0.0:
+        return m, 0.0
+    _, hi = stats.t.interval(0.95, a.size - 1, loc=m, scale=sem)
+    return m, float(hi) - m
 
 
 def welch_diff_ci95(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
@@ -38,13 +47,12 @@ def welch_diff_ci95(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
     d = float(np.mean(a) - np.mean(b))
     if a.size < 2 or b.size < 2 or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
         return d, float("nan"), float("nan")
-    va, vb = np.var(a, ddof=1) / a.size, np.var(b, ddof=1) / b.size
-    se = float(np.sqrt(va + vb))
-    if se == 0.0:
+    if np.var(a) == 0.0 and np.var(b) == 0.0:
         return d, d, d
-    dof = (va + vb) ** 2 / (va**2 / (a.size - 1) + vb**2 / (b.size - 1))
-    h = float(stats.t.ppf(0.975, dof) * se)
-    return d, d - h, d + h
+    with warnings.catch_warnings():  # scipy's "catastrophic cancellation" for a constant sample
+        warnings.simplefilter("ignore", RuntimeWarning)
+        ci = stats.ttest_ind(a, b, equal_var=False).confidence_interval(0.95)
+    return d, float(ci.low), float(ci.high)
 
 
 def bootstrap_ci95(
@@ -57,14 +65,18 @@ def bootstrap_ci95(
 
     ``statistic(means)`` gets one array per group (the group means, shape ``()`` for the point
     value and ``(n_resamples,)`` for the bootstrap) and must be vectorised over them. Every
-    group (the seeds of one table row) is resampled independently with replacement. Bounds are
-    ``nan`` when any group has fewer than two samples.
+    group (the seeds of one table row) is resampled independently with replacement
+    (``scipy.stats.bootstrap``, ``paired=False``, drawing from ``rng``). Bounds are ``nan`` when
+    any group has fewer than two samples.
     """
     groups = [np.asarray(g, dtype=np.float64) for g in groups]
     point = float(statistic([np.asarray(g.mean()) for g in groups]))
     if any(g.size < 2 for g in groups):
         return point, float("nan"), float("nan")
-    means = [g[rng.integers(0, g.size, size=(n_resamples, g.size))].mean(axis=1)
-             for g in groups]
-    lo, hi = np.percentile(np.asarray(statistic(means)), [2.5, 97.5])
-    return point, float(lo), float(hi)
+
+    def of_means(*samples: np.ndarray, axis: int = -1) -> np.ndarray:
+        return np.asarray(statistic([s.mean(axis=axis) for s in samples]))
+
+    res = stats.bootstrap(groups, of_means, n_resamples=n_resamples, vectorized=True,
+                          paired=False, confidence_level=0.95, method="percentile", rng=rng)
+    return point, float(res.confidence_interval.low), float(res.confidence_interval.high)

@@ -4,6 +4,14 @@ Images are returned as on disk: row 0 is the *top* row (flip with
 :func:`eeslam.geometry.grid_to_ros_image_rows` for the grid convention).
 Reference: the Netpbm PGM specification (maxval 1..65535; 16-bit samples are big-endian;
 ``#`` comments in the header run to the end of the line).
+
+OpenCV (``cv2.imdecode(..., cv2.IMREAD_UNCHANGED)``) decodes the samples. The header and the
+size of the body are checked here first, so that every bad file gets the project's message
+naming the file and the field (OpenCV only logs "can't read data"), and OpenCV is handed the
+header with maxval 255 (8-bit) or 65535 (16-bit): it would otherwise rescale ASCII samples of
+a smaller maxval to 0..255 and clip samples above maxval, where this reader returns the
+samples as stored and refuses those above maxval. Writing (:func:`encode_pgm`) stays here:
+OpenCV writes no maxval other than 255 / 65535.
 """
 
 from __future__ import annotations
@@ -11,6 +19,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from eeslam.errors import EeslamInputError
@@ -55,6 +64,35 @@ def _header_int(token: bytes, path: Path, field: str, lo: int, hi: int) -> int:
     return value
 
 
+def _checked_body(data: bytes, pos: int, magic: bytes, width: int, height: int, maxval: int,
+                  path: Path) -> bytes:
+    """The pixel bytes after the header (``pos``), checked to hold ``width * height`` samples
+    that OpenCV decodes without clipping."""
+    count = width * height
+    if magic == b"P5":
+        if pos >= len(data) or data[pos] not in _WS:
+            raise EeslamInputError(path, "header", "no whitespace after maxval")
+        need = count * (2 if maxval > 255 else 1)
+        if len(data) - pos - 1 < need:
+            raise EeslamInputError(
+                path, "pixels", f"truncated: {len(data) - pos - 1} bytes for {width}x{height} "
+                f"pixels ({need} bytes needed)",
+            )
+        return data[pos + 1:pos + 1 + need]
+    samples = data[pos:].split()[:count]
+    if len(samples) < count:
+        raise EeslamInputError(path, "pixels",
+                               f"truncated: {len(samples)} of {count} ASCII samples")
+    digits = len(str(maxval))
+    for sample in samples:
+        if not sample.isdigit():
+            what = "negative" if sample[:1] == b"-" and sample[1:].isdigit() else "non-integer"
+            raise EeslamInputError(path, "pixels", f"{what} ASCII sample")
+        if len(sample) >= digits and int(sample) > maxval:  # OpenCV would clip it
+            raise EeslamInputError(path, "pixels", f"sample {int(sample)} > maxval {maxval}")
+    return b" ".join(samples) + b"\n"
+
+
 def parse_pgm(data: bytes, path: str | Path = "<bytes>") -> tuple[np.ndarray, int]:
     """Decode PGM bytes.
 
@@ -79,31 +117,12 @@ def parse_pgm(data: bytes, path: str | Path = "<bytes>") -> tuple[np.ndarray, in
     height = _header_int(tokens[2], path, "height", 1, MAX_CELLS_PER_SIDE)
     maxval = _header_int(tokens[3], path, "maxval", 1, 65535)
     check_grid_size(width, height, path)
-    count = width * height
-    if magic == b"P5":
-        if pos >= len(data) or data[pos] not in _WS:
-            raise EeslamInputError(path, "header", "no whitespace after maxval")
-        pos += 1
-        dtype = np.dtype(">u2") if maxval > 255 else np.dtype("u1")
-        need = count * dtype.itemsize
-        if len(data) - pos < need:
-            raise EeslamInputError(
-                path, "pixels", f"truncated: {len(data) - pos} bytes for {width}x{height} "
-                f"pixels ({need} bytes needed)",
-            )
-        image = np.frombuffer(data, dtype=dtype, count=count, offset=pos).astype(np.uint16)
-    else:
-        body = data[pos:].split()
-        if len(body) < count:
-            raise EeslamInputError(
-                path, "pixels", f"truncated: {len(body)} of {count} ASCII samples"
-            )
-        try:
-            image = np.array([int(v) for v in body[:count]], dtype=np.int64)
-        except ValueError:
-            raise EeslamInputError(path, "pixels", "non-integer ASCII sample") from None
-        if image.min() < 0:
-            raise EeslamInputError(path, "pixels", "negative ASCII sample")
+    body = _checked_body(data, pos, magic, width, height, maxval, path)
+    full = 255 if maxval <= 255 else 65535
+    canonical = b"%s\n%d %d\n%d\n" % (magic, width, height, full) + body
+    image = cv2.imdecode(np.frombuffer(canonical, dtype=np.uint8), cv2.IMREAD_UNCHANGED)
+    if image is None or image.shape != (height, width):  # not reached after the checks above
+        raise EeslamInputError(path, "pixels", "OpenCV could not decode the samples")
     if int(image.max()) > maxval:
         raise EeslamInputError(path, "pixels", f"sample {int(image.max())} > maxval {maxval}")
     return image.astype(np.uint16).reshape(height, width), maxval
