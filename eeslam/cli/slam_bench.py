@@ -10,7 +10,9 @@ Prints one JSON object (relations metric, timing, optional evo APE, and the same
 odometry as the reference every backend must beat). ``--every 2`` feeds every 2nd scan (a
 sparser log; few relations survive, so score it by APE against ``--reference``).
 ``--save-trajectory`` writes TUM (``evo_ape tum ref.tum est.tum`` reads it), ``--save-map`` a
-PNG. Bad input: a message on stderr and exit status 2, no traceback.
+PNG of the final map. A tqdm bar on stderr counts the scans fed (shown on a terminal;
+``--progress``/``--no-progress`` force it on or off). Bad input: a message on stderr and exit
+status 2, no traceback.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ import yaml
 from eeslam.datasets.carmen import read_laser_log
 from eeslam.datasets.relations import read_relations
 from eeslam.errors import EeslamInputError
-from eeslam.metrics.tum import write_tum
+from eeslam.metrics.tum import read_tum, write_tum
 from eeslam.paths import CONF_DIR
 from eeslam.slam.log_runner import (
     LogRun,
@@ -39,6 +41,7 @@ from eeslam.slam.log_runner import (
     run_summary,
     score_relations,
     spec_for_log,
+    subsample,
     write_map_png,
 )
 
@@ -79,14 +82,31 @@ def _read_reference(path: str) -> tuple[np.ndarray, np.ndarray]:
     if path.lower().endswith(".json") or path.lower().endswith(".log"):
         ref = read_laser_log(path)
         return np.array([r.t_s for r in ref.records]), ref.odom_array()
-    try:
-        a = np.loadtxt(path, comments="#", ndmin=2)
-    except (OSError, ValueError) as exc:
-        raise EeslamInputError(path, "file", f"not a TUM trajectory ({exc})") from None
-    if a.shape[1] != 8:
-        raise EeslamInputError(path, "columns", f"TUM needs 8 columns, got {a.shape[1]}")
-    yaw = 2.0 * np.arctan2(a[:, 6], a[:, 7])
-    return a[:, 0], np.column_stack([a[:, 1], a[:, 2], yaw])
+    a = read_tum(path)  # evo's reader; "line N" names a malformed row
+    return a[:, 0], a[:, 1:]
+
+
+class _Progress:
+    """``backend`` with a tqdm bar that ticks on every scan :func:`run_on_log` feeds it (the
+    bar's cost, ~1 µs a scan, is inside the timed loop)."""
+
+    def __init__(self, backend: Any, total: int, enabled: bool | None) -> None:
+        from tqdm.auto import tqdm
+
+        self._backend = backend
+        self._bar = tqdm(total=total, unit="scan", desc="slam", file=sys.stderr,
+                         disable=None if enabled is None else not enabled)
+
+    def update(self, inp: Any) -> Any:
+        out = self._backend.update(inp)
+        self._bar.update(1)
+        return out
+
+    def close(self) -> None:
+        self._bar.close()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._backend, name)
 
 
 def run(args: argparse.Namespace) -> dict[str, Any]:
@@ -96,8 +116,12 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     backend = build_backend(args.backend, _parse_overrides(args.param))
     res = float(getattr(backend, "res", args.resolution_m))
     spec = spec_for_log(lg, res, args.margin_m)
-    runlog = run_on_log(backend, lg, spec, seed=args.seed, max_scans=args.max_scans,
-                        every=args.every)
+    fed = _Progress(backend, len(subsample(lg, args.every, args.max_scans)), args.progress)
+    try:
+        runlog = run_on_log(fed, lg, spec, seed=args.seed, max_scans=args.max_scans,
+                            every=args.every)
+    finally:
+        fed.close()
     odo = odometry_run(lg, args.max_scans, args.every)
     out: dict[str, Any] = {"backend": args.backend, "log": str(args.log),
                            "relations": str(args.relations)}
@@ -156,6 +180,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--save-trajectory", default=None,
                    help="write the estimate as TUM (t x y z qx qy qz qw), for evo_ape")
     p.add_argument("--save-map", default=None, help="write the final map as a PNG")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="tqdm bar of the scans fed on stderr (default: on a terminal only)")
     return p
 
 

@@ -131,3 +131,25 @@ def test_cli_every_2nd_scan_tum_map_and_odometry_reference(tmp_path: Path, capsy
     rc = main(["--log", str(log), "--relations", str(rel), "--backend", "graph",
                "--every", "0"])
     assert rc == 2 and "--every" in capsys.readouterr().err
+
+
+def test_cli_progress_bar_and_tum_reference(tmp_path: Path, capsys) -> None:
+    log, rel = _write_log(tmp_path, 40)
+    tum = tmp_path / "est.tum"
+    rc = main(["--log", str(log), "--relations", str(rel), "--backend", "graph", "--margin-m",
+               "5", "--save-trajectory", str(tum), "--progress"])
+    captured = capsys.readouterr()
+    assert rc == 0 and "40/40" in captured.err and "scan" in captured.err
+    # the estimate read back (evo's TUM reader) as the reference: APE of the same run is 0
+    rc = main(["--log", str(log), "--relations", str(rel), "--backend", "graph", "--margin-m",
+               "5", "--reference", str(tum), "--no-progress"])
+    captured = capsys.readouterr()
+    assert rc == 0 and captured.err == ""
+    assert json.loads(captured.out)["ape_rmse_m"] < 1e-6
+    bad = tmp_path / "bad.tum"
+    bad.write_text(tum.read_text(encoding="utf-8") + "1.0 2.0 3.0\n", encoding="utf-8")
+    rc = main(["--log", str(log), "--relations", str(rel), "--backend", "graph", "--margin-m",
+               "5", "--reference", str(bad)])
+    err = capsys.readouterr().err
+    assert rc == 2 and f"{bad}: line 41: expected 8 numbers, got 3" in err
+    assert len(err.strip().splitlines()) == 1
