@@ -7,7 +7,7 @@ observation (map crop pooled ``map_pool``×) in a FIFO replay. Update: :meth:`Dd
 ``agent.train`` less the shared knobs: ``ddpg`` (:class:`DdpgConfig`), ``preset`` (``null`` or
 ``table2``, written over ``ddpg``), ``buffer_size`` and ``noise`` (``sigma``, ``theta``, ``dt``).
 The evaluation file is :func:`~eeslam.agents.checkpoint.save_policy`'s, unchanged: the shipped
-``results/checkpoints/ddpg_bee/policy.pt`` loads as before.
+``eeslam/checkpoints/ddpg_bee/policy.pt`` loads as before.
 """
 
 from __future__ import annotations
