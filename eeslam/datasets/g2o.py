@@ -51,9 +51,10 @@ def _check_lines(p: str) -> int:
                 continue
             if len(tok) != _FIELDS[tok[0]]:
                 raise EeslamInputError(p, f"line {lineno}", f"wrong field count {len(tok)}")
+            n_ids = 2 if tok[0] == "EDGE_SE2" else 1
             try:
-                [int(t) for t in tok[1:3 if tok[0] == "EDGE_SE2" else 2]]
-                [float(t) for t in tok[1:]]
+                for i, t in enumerate(tok[1:]):
+                    _ = int(t) if i < n_ids else float(t)  # vertex ids are integers
             except ValueError as exc:
                 raise EeslamInputError(p, f"line {lineno}", f"non-numeric value ({exc})") from None
             n_edges += tok[0] == "EDGE_SE2"
