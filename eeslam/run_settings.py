@@ -4,7 +4,8 @@ Each key has one rule: its type (a YAML ``1.5`` is not an integer seed, ``true``
 count) and its range. :func:`check_run_settings` raises :class:`EeslamInputError` naming the key,
 the value and what is allowed, so ``eeslam-run`` exits 2 with one line instead of running
 something else than what was asked (``seed=1.5`` as seed 1, ``max_steps=-5`` as a 0-step run
-marked done). The groups' own values are checked by the components that own them.
+marked done). The groups' values (``slam.*``, ``agent.train.*``, ``env.*``, ...) follow the
+same rules, listed in :mod:`eeslam.config_rules`.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from eeslam.errors import EeslamInputError
 @dataclass(frozen=True)
 class Rule:
     """One key: ``kind`` is ``"int"``, ``"float"``, ``"bool"`` or ``"str"``; bounds inclusive
-    unless ``open_low``; ``nullable`` allows ``null``."""
+    unless ``open_low`` / ``open_high``; ``nullable`` allows ``null``."""
 
     key: str
     kind: str
@@ -28,6 +29,7 @@ class Rule:
     high: float | None = None
     nullable: bool = False
     open_low: bool = False
+    open_high: bool = False
 
 
 RULES: tuple[Rule, ...] = (
@@ -49,7 +51,8 @@ def _allowed(rule: Rule) -> str:
         span = ""
     else:
         lo = "(" if rule.open_low else "["
-        span = f" in {lo}{rule.low:g}, {rule.high:g}]"
+        hi = ")" if rule.open_high else "]"
+        span = f" in {lo}{rule.low:g}, {rule.high:g}{hi}"
     return kind + span + (" or null" if rule.nullable else "")
 
 
@@ -65,20 +68,26 @@ def _ok_type(rule: Rule, value: Any) -> bool:
     return isinstance(value, int | float) and math.isfinite(float(value))
 
 
-def check_value(rule: Rule, value: Any) -> None:
-    """Raise naming ``rule.key`` when ``value`` breaks the rule."""
+def check_value(rule: Rule, value: Any, path: str | None = None) -> None:
+    """Raise naming ``rule.key`` (in file ``path``, if any) when ``value`` breaks the rule."""
     if value is None and rule.nullable:
         return
     bad = not _ok_type(rule, value)
     if not bad and rule.low is not None and rule.high is not None:
         v = float(value)
-        bad = v < rule.low or v > rule.high or (rule.open_low and v == rule.low)
+        bad = (v < rule.low or v > rule.high or (rule.open_low and v == rule.low)
+               or (rule.open_high and v == rule.high))
     if bad:
-        raise EeslamInputError(None, rule.key, f"got {value!r}; allowed: {_allowed(rule)}")
+        raise EeslamInputError(path, rule.key,
+                               f"got {value!r:.80}; allowed: {_allowed(rule)}")
 
 
 def check_run_settings(cfg: Mapping[str, Any]) -> None:
-    """Check every top-level run setting present in ``cfg`` (a composed config)."""
+    """Check every top-level run setting present in ``cfg`` (a composed config), then the
+    groups' values (:func:`eeslam.config_rules.check_groups`)."""
     for rule in RULES:
         if rule.key in cfg:
             check_value(rule, cfg[rule.key])
+    from eeslam.config_rules import check_groups
+
+    check_groups(cfg)

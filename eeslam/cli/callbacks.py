@@ -16,7 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from hydra.types import RunMode
+from omegaconf import DictConfig, OmegaConf
 
 from eeslam.cli.processes import exit_when_orphaned
 from eeslam.errors import EeslamInputError
@@ -57,6 +58,8 @@ class ScoreAfterMultirun(Callback):
         exit_when_orphaned()  # a worker whose multirun was killed stops too
 
     def on_job_end(self, config: DictConfig, job_return: Any, **kwargs: Any) -> None:
+        if str(OmegaConf.select(config, "hydra.mode", default="")) != str(RunMode.MULTIRUN):
+            return  # a single run reports through its exit code and message
         ret = getattr(job_return, "_return_value", None)
         run = ret.get("run", {}) if isinstance(ret, dict) else {}
         status = run.get("status") or ("skipped" if run.get("skipped") else "done")

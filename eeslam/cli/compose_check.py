@@ -9,13 +9,17 @@ choice is tried — and returns the error as one line: ``overrides: Could not fi
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
+from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
+
+from eeslam.errors import EeslamInputError
 
 #: Command-line flags after which Hydra does not compose a job (help, info, shell completion).
 NO_JOB_FLAGS = frozenset({"--help", "-h", "--hydra-help", "--info", "-i", "--cfg", "-c",
@@ -58,18 +62,35 @@ def _jobs(overrides: Sequence[str]) -> Iterator[list[str]]:
 
 def composition_error(config_dir: Path, config_name: str, argv: Sequence[str]) -> str | None:
     """The one-line composition error of a command line (``None`` when it composes)."""
+    found = first_error(config_dir, config_name, argv)
+    return None if found is None else found[1]
+
+
+def first_error(config_dir: Path, config_name: str, argv: Sequence[str],
+                check: Callable[[Any], None] | None = None) -> tuple[str, str] | None:
+    """Compose every job of a command line and run ``check`` (a validation raising
+    :class:`EeslamInputError`, e.g. :func:`eeslam.run_settings.check_run_settings`) on each.
+
+    Returns ``("overrides", line)`` for a composition error, ``("config", line)`` for a value
+    that ``check`` refuses, ``None`` when every job composes and passes.
+    """
     if NO_JOB_FLAGS & set(argv):
         return None
     overrides = [a for a in argv if not a.startswith("-")]
     try:
         jobs = list(_jobs(overrides))
     except HydraException as exc:
-        return one_line(exc)
+        return "overrides", one_line(exc)
     try:
         with initialize_config_dir(config_dir=str(config_dir), version_base="1.3",
                                    job_name="check"):
             for job in jobs:
-                compose(config_name, overrides=job, return_hydra_config=True)
+                cfg = compose(config_name, overrides=job, return_hydra_config=True)
+                if check is not None:
+                    job_cfg = OmegaConf.masked_copy(cfg, [k for k in cfg if k != "hydra"])
+                    check(job_cfg)
+    except EeslamInputError as exc:
+        return "config", " ".join(str(exc).split())
     except (HydraException, OmegaConfBaseException, ValueError) as exc:
-        return one_line(exc)
+        return "overrides", one_line(exc)
     return None

@@ -82,7 +82,8 @@ def main() -> None:
         sys.stdout.write(help_text(CONF_DIR))
         return
     from eeslam.cli.callbacks import ScoreAfterMultirun  # also registers ${eeslam_variant:}
-    from eeslam.cli.compose_check import composition_error
+    from eeslam.cli.compose_check import first_error
+    from eeslam.run_settings import check_run_settings
 
     outcome = _Outcome()
 
@@ -95,9 +96,10 @@ def main() -> None:
     args = sys.argv[1:]
     if "--verbose" in args:  # Hydra's own, full composition errors
         sys.argv.remove("--verbose")
-    elif (error := composition_error(CONF_DIR, "config", args)) is not None:
-        print(f"eeslam-run: error: overrides: {error} (--verbose for Hydra's full message)",
-              file=sys.stderr)
+    elif (found := first_error(CONF_DIR, "config", args, check_run_settings)) is not None:
+        kind, error = found
+        hint = " (--verbose for Hydra's full message)" if kind == "overrides" else ""
+        print(f"eeslam-run: error: {kind}: {error}{hint}", file=sys.stderr)
         sys.exit(2)
     multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
     if multirun:

@@ -71,6 +71,9 @@ class TrainKnobs:
 
 def knobs_from(node: dict[str, Any]) -> tuple[TrainKnobs, dict[str, Any]]:
     """Split ``agent.train`` into the shared knobs and the algorithm's own settings (the rest)."""
+    from eeslam.config_rules import TRAIN_RULES, check_rules
+
+    check_rules(node, TRAIN_RULES, prefix="agent.train.")  # type and range of every knob
     names = {f.name for f in fields(TrainKnobs)}
     shared = {k: v for k, v in node.items() if k in names}
     rest = {k: v for k, v in node.items() if k not in names}
