@@ -82,10 +82,15 @@ def _instantiate(node: Any, group: str, drop: Iterable[str] = META_KEYS, **kwarg
 
 
 def build_world(env_cfg: Any) -> World:
-    """Instantiate the world of ``cfg.env`` (its ``name`` key is dropped)."""
+    """Instantiate the world of ``cfg.env`` (its ``name`` key is dropped); a world no run can
+    mean anything in (a 1 x 1 map, a 1e6 m cell) is refused
+    (:func:`eeslam.config_rules.check_world`)."""
+    from eeslam.config_rules import check_world
+
     world = _instantiate(env_cfg, "env")
     if not isinstance(world, World):
         raise EeslamInputError(None, "env._target_", f"did not build a World: {type(world)}")
+    check_world(world)
     return world
 
 

@@ -39,6 +39,7 @@ from eeslam.errors import EeslamInputError
 from eeslam.paths import CONF_DIR
 from eeslam.report.results import load_results
 from eeslam.report.scoring import read_scores, score_results
+from eeslam.world import yaml12
 
 DEFAULT_THRESHOLDS = CONF_DIR / "thresholds.yaml"
 WILDCARD = "*"
@@ -71,7 +72,7 @@ class RunMetrics:
 def load_thresholds(path: Path) -> dict[str, Any]:
     """Parse the thresholds file; raises :class:`EeslamInputError` naming the bad field."""
     try:
-        doc = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+        doc = yaml12.safe_load(Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
         raise EeslamInputError(path, "file", f"cannot read: {' '.join(str(exc).split())}") \
             from None

@@ -24,6 +24,7 @@ from eeslam.errors import EeslamInputError
 from eeslam.geometry import grid_to_ros_image_rows
 from eeslam.types import FREE, OCCUPIED, UNKNOWN, GridSpec, OccupancyGrid
 from eeslam.world.fields import as_float, as_floats, as_int, require_key, require_mapping
+from eeslam.world import yaml12
 from eeslam.world.pgm import encode_pgm, read_pgm
 
 MODES = ("trinary", "scale", "raw")
@@ -48,7 +49,7 @@ def load_yaml(path: str | Path) -> Any:
     """Parse a YAML file, turning every failure into an input error on ``file``."""
     path = Path(path)
     try:
-        return yaml.safe_load(path.read_text(encoding="utf-8"))
+        return yaml12.safe_load(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError, ValueError, RecursionError) as exc:
         raise EeslamInputError(path, "file", f"cannot read YAML: {exc}") from None
 
