@@ -18,13 +18,15 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import math
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
+from eeslam.config_rules import SLAM_RULES, check_finite, check_grid_cells, check_rules
 from eeslam.datasets.carmen import read_laser_log
 from eeslam.datasets.relations import read_relations
 from eeslam.errors import EeslamInputError
@@ -41,6 +43,7 @@ from eeslam.slam.log_runner import (
     spec_for_log,
     write_map_png,
 )
+from eeslam.world import yaml12
 
 log = logging.getLogger(__name__)
 _MISSING = object()
@@ -62,6 +65,8 @@ def build_backend(name: str, overrides: dict[str, Any] | None = None) -> Any:
     assert isinstance(cfg, dict)
     for k in ("name", "method"):
         cfg.pop(k, None)
+    check_finite({"slam": cfg})  # the same ranges as eeslam-run's slam group
+    check_rules({"slam": cfg}, SLAM_RULES)
     return instantiate(cfg, _convert_="all")
 
 
@@ -71,7 +76,7 @@ def _parse_overrides(items: list[str]) -> dict[str, Any]:
         if "=" not in it:
             raise EeslamInputError(None, "--param", f"expected KEY=VALUE, got {it!r}")
         k, v = it.split("=", 1)
-        out[k] = yaml.safe_load(v)
+        out[k] = yaml12.safe_load(v)
     return out
 
 
@@ -89,13 +94,26 @@ def _read_reference(path: str) -> tuple[np.ndarray, np.ndarray]:
     return a[:, 0], np.column_stack([a[:, 1], a[:, 2], yaw])
 
 
+def _checked_spec(lg: Any, res: float, args: argparse.Namespace) -> Any:
+    """The map grid of the log, refused before allocation when it would be too large (an
+    odometry jump of 1e7 m), and the log refused when fewer than 2 scans would be fed."""
+    n_fed = len(lg.records[: args.max_scans][:: args.every])
+    if n_fed < 2:
+        raise EeslamInputError(args.log, "scans", f"{n_fed} laser scan(s) to feed (after "
+                               "--max-scans/--every); a run needs at least 2")
+    spec = spec_for_log(lg, res, args.margin_m)
+    check_grid_cells(spec.nx, spec.ny, f"odometry extent ({spec.width_m:.4g} x "
+                     f"{spec.height_m:.4g} m at {res:g} m)", args.log)
+    return spec
+
+
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Run one benchmark from parsed arguments; returns the JSON dict."""
     lg = read_laser_log(args.log, skip_bad_lines=args.skip_bad_lines)
     rel = read_relations(args.relations, skip_bad_lines=args.skip_bad_lines)
     backend = build_backend(args.backend, _parse_overrides(args.param))
     res = float(getattr(backend, "res", args.resolution_m))
-    spec = spec_for_log(lg, res, args.margin_m)
+    spec = _checked_spec(lg, res, args)
     runlog = run_on_log(backend, lg, spec, seed=args.seed, max_scans=args.max_scans,
                         every=args.every)
     odo = odometry_run(lg, args.max_scans, args.every)
@@ -133,25 +151,50 @@ def _scores(run: LogRun, rel: Any, args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse whose errors are one line on stderr (no usage block), exit code 2."""
+
+    def error(self, message: str) -> Any:
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _number(low: float, high: float, integer: bool = False) -> Callable[[str], float]:
+    """An argparse type: a finite number (an integer if ``integer``) in ``[low, high]``."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and low <= value <= high) or (integer and
+                                                                   value != int(value)):
+            kind = "an integer" if integer else "a number"
+            raise argparse.ArgumentTypeError(f"got {text!r:.40}; allowed: {kind} in "
+                                             f"[{low:g}, {high:g}]")
+        return int(value) if integer else value
+    return parse
+
+
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="eeslam-slam-bench", description=__doc__.split("\n")[0])
+    p = _OneLineParser(prog="eeslam-slam-bench", description=__doc__.split("\n")[0])
     p.add_argument("--log", required=True, help="CARMEN log or JSON scan dump")
     p.add_argument("--relations", required=True, help="Kümmerle et al. relations file")
     p.add_argument("--backend", required=True, choices=["graph", "rbpf"])
     p.add_argument("--reference", default=None, help="reference trajectory (JSON dump or TUM)")
     p.add_argument("--skip-bad-lines", action="store_true", help="skip and count bad lines")
-    p.add_argument("--match-tolerance-s", type=float, default=0.01,
+    p.add_argument("--match-tolerance-s", type=_number(0.0, 1e6), default=0.01,
                    help="max |t_relation - t_scan| to pair a relation with a scan (s)")
-    p.add_argument("--time-offset-s", type=float, default=0.0,
+    p.add_argument("--time-offset-s", type=_number(-1e12, 1e12), default=0.0,
                    help="added to the log's timestamps before matching relations (s)")
-    p.add_argument("--resolution-m", type=float, default=0.05,
+    p.add_argument("--resolution-m", type=_number(0.01, 1.0), default=0.05,
                    help="map cell size when the backend does not set one (m)")
-    p.add_argument("--margin-m", type=float, default=35.0, help="map margin around odometry (m)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--max-scans", type=int, default=None)
+    p.add_argument("--margin-m", type=_number(0.0, 1000.0), default=35.0,
+                   help="map margin around odometry (m)")
+    p.add_argument("--seed", type=_number(0, 2**32 - 1, integer=True), default=0)
+    p.add_argument("--max-scans", type=_number(1, 1e12, integer=True), default=None,
+                   help="feed only the first N scans (N >= 1; default: all)")
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
                    help="override a backend config value (YAML syntax), repeatable")
-    p.add_argument("--every", type=int, default=1,
+    p.add_argument("--every", type=_number(1, 1e9, integer=True), default=1,
                    help="feed every N-th scan (N >= 1; odometry spans the skipped ones)")
     p.add_argument("--save-trajectory", default=None,
                    help="write the estimate as TUM (t x y z qx qy qz qw), for evo_ape")
@@ -161,7 +204,10 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    args = parser().parse_args(argv)
+    try:
+        args = parser().parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a bad argument (2, one line printed)
+        return int(exc.code or 0)
     for a in ("log", "relations"):
         if not Path(getattr(args, a)).is_file():
             print(f"eeslam-slam-bench: {getattr(args, a)}: file not found", file=sys.stderr)

@@ -15,9 +15,11 @@ geometry: we use the CARMEN convention of a 180° front field of view starting a
 (181, 361: both ends included); callers can override it. Readings ``>= no_return_m`` (default
 80 m; SICK LMS returns 81.83 m for "no echo") are stored as ``+inf``.
 
-Bad lines (wrong field count, non-numeric value, beam count mismatch with the first laser line)
-raise :class:`~eeslam.errors.EeslamInputError` naming the file and ``"line N"`` (1-based) unless
-``skip_bad_lines`` is set, in which case they are skipped and counted.
+Bad lines (wrong field count, a non-numeric or non-finite value, a beam count that is not a
+positive integer or differs from the first good laser line's) raise
+:class:`~eeslam.errors.EeslamInputError` naming the file and ``"line N"`` (1-based) unless
+``skip_bad_lines`` is set, in which case exactly the bad lines are skipped and counted: the beam
+count is then the one most good lines have (a bad first line cannot set it).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -79,6 +82,19 @@ def _floats(path: str, lineno: int, tokens: list[str]) -> np.ndarray:
         raise EeslamInputError(path, f"line {lineno}", f"non-numeric value ({exc})") from None
 
 
+#: Most beams (or remission values) one laser line may declare.
+MAX_BEAMS = 100_000
+
+
+def _count(path: str, lineno: int, token: str, what: str, low: int = 1) -> int:
+    """A count field: an integer in ``[low, MAX_BEAMS]`` (``nan``, ``inf``, ``2.5`` refused)."""
+    value = _floats(path, lineno, [token])[0]
+    if not math.isfinite(value) or value != int(value) or not low <= value <= MAX_BEAMS:
+        raise EeslamInputError(path, f"line {lineno}", f"bad {what} {token!r:.40}; allowed: "
+                               f"an integer in [{low}, {MAX_BEAMS}]")
+    return int(value)
+
+
 def _check_finite(path: str, lineno: int, values: np.ndarray) -> None:
     if not np.all(np.isfinite(values)):
         raise EeslamInputError(path, f"line {lineno}", "non-finite value (nan/inf)")
@@ -106,14 +122,10 @@ class _State:
 def _parse_flaser(st: _State, lineno: int, tok: list[str]) -> LaserRecord:
     if len(tok) < 2:
         raise EeslamInputError(st.path, f"line {lineno}", "FLASER line without beam count")
-    n = _floats(st.path, lineno, tok[1:2])[0]
-    if n != int(n) or n < 1:
-        raise EeslamInputError(st.path, f"line {lineno}", f"bad beam count {tok[1]!r}")
-    n = int(n)
+    n = _count(st.path, lineno, tok[1], "beam count")
     if len(tok) != n + 11:
         raise EeslamInputError(st.path, f"line {lineno}",
                                f"FLASER with {n} beams needs {n + 11} fields, got {len(tok)}")
-    _check_beams(st, lineno, n)
     vals = _floats(st.path, lineno, tok[2:n + 8] + tok[n + 8:n + 9])
     _check_finite(st.path, lineno, vals)
     ranges, odom, t = vals[:n], vals[n + 3:n + 6], float(vals[n + 6])
@@ -121,29 +133,43 @@ def _parse_flaser(st: _State, lineno: int, tok: list[str]) -> LaserRecord:
     return LaserRecord(t, _make_scan(ranges, amin, inc, st.no_return_m, t), Pose2D.from_array(odom))
 
 
-def _check_beams(st: _State, lineno: int, n: int) -> None:
+def _check_beams(st: _State, where: str, n: int) -> None:
+    """The first good laser line sets the beam count; a later one must have it."""
     if st.n_beams is None:
         st.n_beams = n
     elif n != st.n_beams:
-        raise EeslamInputError(st.path, f"line {lineno}",
+        raise EeslamInputError(st.path, where,
                                f"beam count {n} differs from the first scan's {st.n_beams}")
+
+
+def _majority_beams(path: str, parsed: list[tuple[str, LaserRecord]]
+                    ) -> tuple[list[LaserRecord], list[str]]:
+    """``--skip-bad-lines``: keep the records with the beam count most records have (the
+    earliest such count on a tie); the others' places (``"line N"``) are returned as bad."""
+    counts = Counter(r.scan.ranges_m.size for _, r in parsed)
+    if not counts:
+        return [], []
+    n = counts.most_common(1)[0][0]
+    bad = [where for where, r in parsed if r.scan.ranges_m.size != n]
+    for where in bad[:3]:
+        log.warning("%s: %s: beam count differs from the log's %d, skipped", path, where, n)
+    return [r for _, r in parsed if r.scan.ranges_m.size == n], bad
 
 
 def _parse_robotlaser(st: _State, lineno: int, tok: list[str]) -> LaserRecord:
     if len(tok) < 9:
         raise EeslamInputError(st.path, f"line {lineno}", "ROBOTLASER1 line too short")
     head = _floats(st.path, lineno, tok[1:9])
-    n = int(head[7])
-    if head[7] != n or n < 1 or len(tok) < 9 + n + 1:
-        raise EeslamInputError(st.path, f"line {lineno}", "bad ROBOTLASER1 beam count")
-    m_tok = tok[9 + n]
-    m_val = _floats(st.path, lineno, [m_tok])[0]
-    m = int(m_val)
-    if m != m_val or m < 0 or len(tok) != n + m + 24:
+    _check_finite(st.path, lineno, head)
+    n = _count(st.path, lineno, tok[8], "ROBOTLASER1 beam count")
+    if len(tok) < 9 + n + 1:
+        raise EeslamInputError(st.path, f"line {lineno}", "ROBOTLASER1 line shorter than its "
+                               f"{n} beams")
+    m = _count(st.path, lineno, tok[9 + n], "ROBOTLASER1 remission count", low=0)
+    if len(tok) != n + m + 24:
         raise EeslamInputError(st.path, f"line {lineno}",
                                f"ROBOTLASER1 with {n} beams/{m} remissions needs "
                                f"{n + m + 24} fields, got {len(tok)}")
-    _check_beams(st, lineno, n)
     rest = _floats(st.path, lineno, tok[9:9 + n] + tok[10 + n + m:10 + n + m + 12])
     _check_finite(st.path, lineno, rest)
     ranges, tail = rest[:n], rest[n:]
@@ -171,24 +197,27 @@ def read_carmen_log(
     """Read a CARMEN log (FLASER / ROBOTLASER1 / ODOM lines); see the module docstring."""
     p = str(path)
     st = _State(p, no_return_m, fov)
-    records: list[LaserRecord] = []
+    parsed: list[tuple[str, LaserRecord]] = []
     odom: list[np.ndarray] = []
     skipped = 0
+    parsers = {"FLASER": _parse_flaser, "ROBOTLASER1": _parse_robotlaser}
     for lineno, tok in token_lines(p):
         try:
-            if tok[0] == "FLASER":
-                records.append(_parse_flaser(st, lineno, tok))
-            elif tok[0] == "ROBOTLASER1":
-                records.append(_parse_robotlaser(st, lineno, tok))
+            if tok[0] in parsers:
+                rec = parsers[tok[0]](st, lineno, tok)
+                if not skip_bad_lines:
+                    _check_beams(st, f"line {lineno}", rec.scan.ranges_m.size)
+                parsed.append((f"line {lineno}", rec))
             elif tok[0] == "ODOM":
                 odom.append(_parse_odom(st, lineno, tok))
         except EeslamInputError:
             if not skip_bad_lines:
                 raise
             skipped += 1
+    records, bad = _majority_beams(p, parsed)
     if not records:
-        raise EeslamInputError(p, "file", "no FLASER or ROBOTLASER1 lines")
-    return _finish(p, records, odom, skipped)
+        raise EeslamInputError(p, "file", "no FLASER or ROBOTLASER1 lines that parse")
+    return _finish(p, records, odom, skipped + len(bad))
 
 
 def _finish(p: str, records: list[LaserRecord], odom: list[np.ndarray], skipped: int) -> LaserLog:
@@ -215,24 +244,32 @@ def read_json_scans(
             doc = json.load(fh)
     except OSError as exc:
         raise EeslamInputError(p, "file", f"cannot open ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise EeslamInputError(p, "file", f"not UTF-8 text (byte {exc.start})") from None
+    except RecursionError:
+        raise EeslamInputError(p, "file", "JSON nested too deeply") from None
     except json.JSONDecodeError as exc:
         raise EeslamInputError(p, f"line {exc.lineno}", f"invalid JSON ({exc.msg})") from None
     entries = doc.get("map") if isinstance(doc, dict) else None
     if not isinstance(entries, dict):
         raise EeslamInputError(p, "map", "expected a top-level object with a 'map' object")
     st = _State(p, no_return_m, fov)
-    records: list[LaserRecord] = []
+    parsed: list[tuple[str, LaserRecord]] = []
     skipped = 0
     for key, ent in entries.items():
         try:
-            records.append(_parse_json_entry(st, key, ent))
+            rec = _parse_json_entry(st, key, ent)
+            if not skip_bad_lines:
+                _check_beams(st, f"entry {key}", rec.scan.ranges_m.size)
+            parsed.append((f"entry {key}", rec))
         except EeslamInputError:
             if not skip_bad_lines:
                 raise
             skipped += 1
+    records, bad = _majority_beams(p, parsed)
     if not records:
-        raise EeslamInputError(p, "map", "no scans")
-    return _finish(p, records, [], skipped)
+        raise EeslamInputError(p, "map", "no scans that parse")
+    return _finish(p, records, [], skipped + len(bad))
 
 
 def _parse_json_entry(st: _State, key: str, ent: object) -> LaserRecord:
@@ -244,14 +281,9 @@ def _parse_json_entry(st: _State, key: str, ent: object) -> LaserRecord:
         pose = np.array([float(ent["x"]), float(ent["y"]), float(ent["theta"])])
     except (ValueError, TypeError, KeyError, AssertionError) as exc:
         raise EeslamInputError(st.path, where, f"bad scan entry ({exc!r})") from None
-    if ranges.ndim != 1 or ranges.size == 0:
+    if ranges.ndim != 1 or not 1 <= ranges.size <= MAX_BEAMS:
         raise EeslamInputError(st.path, where, "range must be a non-empty list of numbers")
-    if st.n_beams is None:
-        st.n_beams = ranges.size
-    if ranges.size != st.n_beams:
-        raise EeslamInputError(
-            st.path, where, f"beam count {ranges.size} differs from the first scan's {st.n_beams}")
-    if not (np.all(np.isfinite(ranges)) and np.all(np.isfinite(pose))):
+    if not (math.isfinite(t) and np.all(np.isfinite(ranges)) and np.all(np.isfinite(pose))):
         raise EeslamInputError(st.path, where, "non-finite value")
     amin, inc = st.fov if st.fov is not None else default_fov(ranges.size)
     return LaserRecord(t, _make_scan(ranges, amin, inc, st.no_return_m, t), Pose2D.from_array(pose))

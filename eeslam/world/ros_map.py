@@ -23,8 +23,8 @@ import yaml
 from eeslam.errors import EeslamInputError
 from eeslam.geometry import grid_to_ros_image_rows
 from eeslam.types import FREE, OCCUPIED, UNKNOWN, GridSpec, OccupancyGrid
-from eeslam.world.fields import as_float, as_floats, as_int, require_key, require_mapping
 from eeslam.world import yaml12
+from eeslam.world.fields import as_float, as_floats, as_int, require_key, require_mapping
 from eeslam.world.pgm import encode_pgm, read_pgm
 
 MODES = ("trinary", "scale", "raw")
