@@ -27,6 +27,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = p.parse_args(argv)
     from tqdm.auto import tqdm
 
+    error = None
     with tqdm(desc="score", unit="run", disable=args.no_progress, file=sys.stderr) as bar:
         def tick(done: int, total: int) -> None:
             bar.total = total
@@ -35,8 +36,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             path = score_results(args.results_dir, args.reference_method, tick)
         except EeslamInputError as exc:
-            print(f"eeslam-score: error: {exc}", file=sys.stderr)
-            return 2
+            error = exc
+    if error is not None:  # after the bar has closed its line
+        print(f"eeslam-score: error: {error}", file=sys.stderr)
+        return 2
     print(path)
     return 0
 

@@ -32,7 +32,7 @@ from eeslam.atomic import atomic_write_json
 from eeslam.errors import EeslamInputError
 from eeslam.identity import stored_settings
 from eeslam.metrics.map_quality import map_quality_report
-from eeslam.recording import DONE, METRICS, is_finished, read_map
+from eeslam.recording import DONE, METRICS, is_finished, read_map, read_metrics
 
 log = logging.getLogger(__name__)
 
@@ -69,11 +69,14 @@ def _place(run_dir: Path) -> str:
 
 
 def _method(run_dir: Path) -> str:
-    try:
-        data = json.loads((run_dir / METRICS).read_text(encoding="utf-8"))
-        return str((data.get("run") or {}).get("method") or run_dir.parent.parent.name)
-    except (OSError, UnicodeDecodeError, ValueError, AttributeError):
+    """The run's method (``run.method`` of its ``metrics.json``, else its folder's name); a
+    finished run whose ``metrics.json`` is not UTF-8, not JSON or not an object is refused
+    (:func:`eeslam.recording.read_metrics`), never scored under a guessed name."""
+    if not (run_dir / METRICS).is_file():
         return run_dir.parent.parent.name
+    run = read_metrics(run_dir).get("run")
+    method = run.get("method") if isinstance(run, dict) else None
+    return str(method or run_dir.parent.parent.name)
 
 
 def finished_runs(results_dir: Path) -> list[FinishedRun]:
