@@ -23,7 +23,6 @@ manifest naming every figure made and every one that could not be (with the reas
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import os
 import sys
@@ -34,8 +33,9 @@ from typing import Any
 
 import numpy as np
 
+from eeslam.errors import EeslamInputError
 from eeslam.metrics.tum import read_tum
-from eeslam.recording import atomic_write_json, is_finished, read_map
+from eeslam.recording import atomic_write_json, is_finished, read_map, read_metrics
 from eeslam.report.style import map_key_handles, save_figure, use_style
 from eeslam.types import OccupancyGrid
 from eeslam.world.base import World
@@ -175,7 +175,7 @@ def collect_runs(results_dir: Path) -> list[RunView]:
         run_dir = metrics_path.parent
         if not is_finished(run_dir) or not (run_dir / "map.yaml").is_file():
             continue
-        run = json.loads(metrics_path.read_text(encoding="utf-8")).get("run", {})
+        run = read_metrics(run_dir).get("run") or {}  # EeslamInputError naming a bad file
         true = read_tum(run_dir / "traj_true.tum")
         phases, hits = _steps_of(run_dir, len(true))
         views.append(RunView(
@@ -421,7 +421,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--videos", type=Path, default=None,
                         help="folder searched for episode.mp4/gif (default: RESULTS_DIR)")
     args = parser.parse_args(argv)
-    manifest = make_figures(args.results_dir, args.out, args.checkpoints, args.videos)
+    try:
+        manifest = make_figures(args.results_dir, args.out, args.checkpoints, args.videos)
+    except EeslamInputError as exc:
+        print(f"{parser.prog}: error: {exc}", file=sys.stderr)
+        return 2
     for name, paths in manifest["figures"].items():
         print(f"{name}: {', '.join(paths)}")
     for path in manifest["videos"]:

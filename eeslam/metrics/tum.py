@@ -15,6 +15,7 @@ True
 from __future__ import annotations
 
 import logging
+import math
 import warnings
 from pathlib import Path
 from typing import Any
@@ -66,8 +67,15 @@ def write_tum(path: str | Path, traj: np.ndarray) -> None:
 
 
 def _bad_line(path: str | Path) -> EeslamInputError:
-    """The project's message for the first malformed row (evo says only that one is)."""
-    for i, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), start=1):
+    """The project's message for the first malformed row (evo says only that one is): a wrong
+    field count, a non-number, a non-finite number, bytes that are not UTF-8."""
+    raw = Path(path).read_bytes()
+    try:
+        raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        lineno = raw[:exc.start].count(b"\n") + 1
+        return EeslamInputError(path, f"line {lineno}", "not UTF-8 text")
+    for i, line in enumerate(raw.decode("utf-8").splitlines(), start=1):
         s = line.strip()
         if not s or s.startswith("#"):
             continue
@@ -75,9 +83,11 @@ def _bad_line(path: str | Path) -> EeslamInputError:
         if len(parts) != 8:
             return EeslamInputError(path, f"line {i}", f"expected 8 numbers, got {len(parts)}")
         try:
-            [float(p) for p in parts]
+            values = [float(p) for p in parts]
         except ValueError as exc:
             return EeslamInputError(path, f"line {i}", f"not a number: {exc}")
+        if not all(math.isfinite(v) for v in values):
+            return EeslamInputError(path, f"line {i}", "non-finite value (nan/inf)")
     return EeslamInputError(path, "line 1", "no poses in file")
 
 
@@ -96,11 +106,14 @@ def read_tum(path: str | Path) -> np.ndarray:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # numpy's "empty input file" before evo's error
             traj = file_interface.read_tum_trajectory_file(str(path))
-    except (file_interface.FileInterfaceException, ValueError, IndexError):
+    except (file_interface.FileInterfaceException, ValueError, IndexError):  # incl. not UTF-8
         raise _bad_line(path) from None
     if traj.num_poses == 0:
         raise EeslamInputError(path, "line 1", "no poses in file")
     q = np.asarray(traj.orientations_quat_wxyz, dtype=np.float64)[:, [1, 2, 3, 0]]
     xyz = np.asarray(traj.positions_xyz, dtype=np.float64)
+    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(xyz))
+            and np.all(np.isfinite(traj.timestamps))):
+        raise _bad_line(path)
     return np.column_stack([np.asarray(traj.timestamps, dtype=np.float64), xyz[:, 0], xyz[:, 1],
                             quat_xyzw_to_yaw(q)])
