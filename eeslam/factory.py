@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import importlib
 import logging
+import sys
 from collections.abc import Iterable
 from typing import Any
 
@@ -169,7 +170,26 @@ def build_policy(cfg: DictConfig, env: Any = None) -> Policy:
     policy = _instantiate(cfg.get("agent"), "agent", META_KEYS + AGENT_EXTRA_KEYS)
     if not isinstance(policy, Policy):
         raise EeslamInputError(None, "agent._target_", f"{type(policy)} is not a Policy")
+    _check_finite_networks(policy, cfg)
     return policy
+
+
+def _check_finite_networks(policy: Any, cfg: DictConfig) -> None:
+    """Refuse a learned policy whose loaded networks hold NaN or infinite weights (they would
+    act on garbage, e.g. the argmax of NaN Q-values, instead of failing), naming its file."""
+    torch = sys.modules.get("torch")
+    if torch is None:  # no learned policy was built
+        return
+    agent = cfg.get("agent") or {}
+    source = agent.get("checkpoint") or agent.get("path")
+    nets = [v for v in vars(policy).values() if isinstance(v, torch.nn.Module)]
+    model_policy = getattr(getattr(policy, "model", None), "policy", None)  # an SB3 model
+    if isinstance(model_policy, torch.nn.Module):
+        nets.append(model_policy)
+    for net in nets:
+        for name, tensor in net.state_dict().items():
+            if tensor.is_floating_point() and not bool(torch.isfinite(tensor).all()):
+                raise EeslamInputError(source, name, "non-finite network weights (nan/inf)")
 
 
 def method_name(cfg: DictConfig) -> str:

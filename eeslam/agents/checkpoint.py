@@ -19,6 +19,7 @@ from eeslam.agents.ddpg import DdpgConfig, config_from_dict, config_to_dict
 from eeslam.agents.networks import Actor
 from eeslam.atomic import atomic_write_stream
 from eeslam.errors import EeslamInputError
+from eeslam.training.safe_io import check_finite_weights
 
 POLICY_FORMAT = "eeslam-ddpg-policy"
 POLICY_VERSION = 1
@@ -70,6 +71,7 @@ def load_policy(path: str | Path) -> tuple[Actor, DdpgConfig, dict[str, Any]]:
         actor = Actor(cfg.net)
     except (KeyError, TypeError, ValueError) as exc:
         raise EeslamInputError(p, "ddpg_config", str(exc)) from exc
+    check_finite_weights(p, "actor", blob.get("actor"))
     try:
         actor.load_state_dict(blob["actor"])
     except (KeyError, RuntimeError, TypeError) as exc:

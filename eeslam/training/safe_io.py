@@ -64,3 +64,14 @@ def load_safe(path: Path, field: str = "checkpoint") -> dict[str, Any]:
     if not isinstance(data, dict):
         raise EeslamInputError(p, field, f"expected a dict, got {type(data).__name__}")
     return from_safe(data)  # type: ignore[no-any-return]
+
+
+def check_finite_weights(path: Path, field: str, state: Any) -> None:
+    """Refuse network weights (a ``state_dict``) holding NaN or infinity, naming the tensor:
+    such a policy acts on garbage (a NaN Q-value's argmax, a NaN action) instead of failing."""
+    if not isinstance(state, dict):
+        return
+    for name, value in state.items():
+        if (isinstance(value, torch.Tensor) and value.is_floating_point()
+                and not bool(torch.isfinite(value).all())):
+            raise EeslamInputError(path, f"{field}.{name}", "non-finite weights (nan/inf)")
