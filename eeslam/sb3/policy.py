@@ -42,7 +42,8 @@ def infer_algo(path: Path) -> str:
 
 
 def load_model(path: str | Path, algo: str = "auto") -> Any:
-    """Load an SB3 model (on the CPU) from ``path``; ``algo="auto"`` reads it from the zip."""
+    """Load an SB3 model (on the CPU) from ``path``; ``algo="auto"`` reads it from the zip.
+    Nothing in the file is unpickled by SB3 (:mod:`eeslam.sb3.safe_load`)."""
     p = Path(path)
     if not p.is_file():
         raise EeslamInputError(p, "agent.path", "no such SB3 model file")
@@ -51,8 +52,11 @@ def load_model(path: str | Path, algo: str = "auto") -> Any:
         raise EeslamInputError(p, "agent.algo", f"must be auto or one of {', '.join(ALGOS)}")
     import stable_baselines3 as sb3
 
+    from eeslam.sb3.safe_load import safe_custom_objects
+
     cls = getattr(sb3, name.upper())
-    return cls.load(str(p), device="cpu")
+    # every pickled entry given by us (allow-listed or constant): SB3 unpickles nothing
+    return cls.load(str(p), device="cpu", custom_objects=safe_custom_objects(p))
 
 
 class Sb3Policy:
