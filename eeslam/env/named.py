@@ -35,7 +35,8 @@ def build_named(keyword: str, value: Any) -> Any:
         return value
     group = GROUPS[keyword]
     path = CONF_DIR / group / f"{value}.yaml"
-    if not path.is_file():
+    is_name = value in known_names(group)  # never a path out of conf/ (its _target_ would run)
+    if not is_name:
         if keyword == "world" and Path(value).is_file():
             from eeslam.world.load import load_world
 
