@@ -54,9 +54,10 @@ def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
     try:
         return run_one(cfg, out_dir=out_dir, overrides=list(hc.overrides.task))
     except RunBusy as exc:  # another sweep on the same folder runs it: leave it to that one
-        log.warning("%s", exc)
-        if not multirun:
+        if not multirun:  # main() prints the one line
             outcome.error = str(exc)
+        else:
+            log.warning("%s", exc)
         return {"run": {"status": "busy in another process", "error": str(exc)}}
     except (EeslamInputError, OmegaConfBaseException, HydraException) as exc:
         outcome.error = " ".join(str(exc).split())  # one line
