@@ -24,7 +24,13 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from eeslam.errors import EeslamInputError
 from eeslam.run_settings import Rule, check_value
-from eeslam.world.fields import MAX_CELLS_PER_SIDE, MAX_CELLS_TOTAL
+from eeslam.world.fields import (
+    MAX_CELL_M,
+    MAX_CELLS_PER_SIDE,
+    MAX_CELLS_TOTAL,
+    MIN_CELL_M,
+    check_world_spec,
+)
 
 BIG = 1e9  # "any sensible count or length": the bound exists to refuse overflow, not taste
 
@@ -45,9 +51,6 @@ def _nonneg(key: str, high: float = BIG) -> Rule:
 def _count(key: str, low: int = 1, high: float = BIG, nullable: bool = False) -> Rule:
     return Rule(key, "int", low, high, nullable=nullable)
 
-
-#: Smallest / largest map cell (m) of a world raster or a SLAM map.
-MIN_CELL_M, MAX_CELL_M = 0.01, 1.0
 
 ENV_RULES: tuple[Rule, ...] = (
     Rule("env.resolution_m", "float", MIN_CELL_M, MAX_CELL_M),
@@ -225,25 +228,11 @@ def check_grid_cells(nx: float, ny: float, what: str, path: str | None = None) -
                                f"{MAX_CELLS_PER_SIDE} per side and {MAX_CELLS_TOTAL} in all")
 
 
-#: A world narrower than this (m) or with fewer cells per side cannot hold a robot's run.
-MIN_WORLD_SIDE_M, MIN_WORLD_SIDE_CELLS = 1.0, 10
-
-
 def check_world(world: Any) -> None:
-    """Refuse a world no run can mean anything in: a cell outside
-    [:data:`MIN_CELL_M`, :data:`MAX_CELL_M`] m, a side under :data:`MIN_WORLD_SIDE_M` m or
-    :data:`MIN_WORLD_SIDE_CELLS` cells (a 1 x 1 map), or no reachable free area."""
-    spec, path = world.spec, world.source or world.name
-    res = float(spec.resolution_m)
-    if not (math.isfinite(res) and MIN_CELL_M <= res <= MAX_CELL_M):
-        raise EeslamInputError(path, "resolution", f"got {res:g} m; allowed: a cell of "
-                               f"[{MIN_CELL_M:g}, {MAX_CELL_M:g}] m")
-    side_m, side_cells = min(spec.width_m, spec.height_m), min(spec.nx, spec.ny)
-    if side_m < MIN_WORLD_SIDE_M or side_cells < MIN_WORLD_SIDE_CELLS:
-        raise EeslamInputError(path, "dimensions", f"{spec.nx} x {spec.ny} cells "
-                               f"({spec.width_m:g} x {spec.height_m:g} m); allowed: at least "
-                               f"{MIN_WORLD_SIDE_CELLS} cells and {MIN_WORLD_SIDE_M:g} m a side")
-    check_grid_cells(spec.nx, spec.ny, "dimensions", path)
+    """Refuse a world no run can mean anything in (:func:`eeslam.world.fields.check_world_spec`:
+    a 1 x 1 map, a 1e6 m cell) or one without reachable free area."""
+    path = world.source or world.name
+    check_world_spec(world.spec, path)
     area = float(world.area_m2)
     if not (math.isfinite(area) and area > 0.0):
         raise EeslamInputError(path, "area_m2", f"got {area:g}; the world has no reachable "

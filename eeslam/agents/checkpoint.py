@@ -60,7 +60,8 @@ def load_policy(path: str | Path) -> tuple[Actor, DdpgConfig, dict[str, Any]]:
     try:
         blob = torch.load(p, map_location="cpu", weights_only=True)
     except Exception as exc:  # noqa: BLE001 - any unpickling failure is a corrupt file
-        raise EeslamInputError(p, "checkpoint", f"not a readable torch file ({exc})") from exc
+        why = " ".join(str(exc).split())[:200]
+        raise EeslamInputError(p, "checkpoint", f"not a readable torch file ({why})") from None
     if not isinstance(blob, dict) or blob.get("format") != POLICY_FORMAT:
         raise EeslamInputError(p, "format", f"expected {POLICY_FORMAT!r}")
     if blob.get("version") != POLICY_VERSION:

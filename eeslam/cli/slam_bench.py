@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from eeslam.config_rules import SLAM_RULES, check_finite, check_grid_cells, check_rules
 from eeslam.datasets.carmen import read_laser_log
@@ -76,7 +77,11 @@ def _parse_overrides(items: list[str]) -> dict[str, Any]:
         if "=" not in it:
             raise EeslamInputError(None, "--param", f"expected KEY=VALUE, got {it!r}")
         k, v = it.split("=", 1)
-        out[k] = yaml12.safe_load(v)
+        try:
+            out[k] = yaml12.safe_load(v)
+        except yaml.YAMLError as exc:  # a !!python tag included: plain values only
+            raise EeslamInputError(None, "--param", f"{k}: not a plain YAML value ("
+                                   f"{' '.join(str(exc).split())[:120]})") from None
     return out
 
 

@@ -56,7 +56,12 @@ def load_model(path: str | Path, algo: str = "auto") -> Any:
 
     cls = getattr(sb3, name.upper())
     # every pickled entry given by us (allow-listed or constant): SB3 unpickles nothing
-    return cls.load(str(p), device="cpu", custom_objects=safe_custom_objects(p))
+    objects = safe_custom_objects(p)
+    try:
+        return cls.load(str(p), device="cpu", custom_objects=objects)
+    except Exception as exc:  # noqa: BLE001 - SB3 raises many types for a bad zip
+        why = " ".join(f"{type(exc).__name__}: {exc}".split())[:200]
+        raise EeslamInputError(p, "model", f"cannot load ({why})") from None
 
 
 class Sb3Policy:

@@ -59,8 +59,8 @@ def load_safe(path: Path, field: str = "checkpoint") -> dict[str, Any]:
     try:
         data = torch.load(p, map_location="cpu", weights_only=True)
     except Exception as exc:  # noqa: BLE001 - any unpickling refusal is a bad file
-        raise EeslamInputError(p, field, f"not a safe eeslam checkpoint ({exc})".splitlines()[0]
-                               ) from exc
+        why = " ".join(str(exc).split())[:200]
+        raise EeslamInputError(p, field, f"not a safe eeslam checkpoint ({why})") from None
     if not isinstance(data, dict):
         raise EeslamInputError(p, field, f"expected a dict, got {type(data).__name__}")
     return from_safe(data)  # type: ignore[no-any-return]

@@ -108,6 +108,28 @@ def check_grid_side(n: Any, path: PathLike, field: str) -> int:
     return as_int(n, path, field, lo=1, hi=MAX_CELLS_PER_SIDE)
 
 
+#: Smallest / largest world or SLAM map cell (m).
+MIN_CELL_M, MAX_CELL_M = 0.01, 1.0
+#: A world narrower than this (m) or with fewer cells per side cannot hold a robot's run.
+MIN_WORLD_SIDE_M, MIN_WORLD_SIDE_CELLS = 1.0, 10
+
+
+def check_world_spec(spec: Any, path: PathLike) -> None:
+    """Refuse a world grid no run can mean anything in: a cell outside [:data:`MIN_CELL_M`,
+    :data:`MAX_CELL_M`] m, a side under :data:`MIN_WORLD_SIDE_M` m or
+    :data:`MIN_WORLD_SIDE_CELLS` cells (a 1 x 1 map), or more cells than the readers accept."""
+    res = float(spec.resolution_m)
+    if not (math.isfinite(res) and MIN_CELL_M <= res <= MAX_CELL_M):
+        raise EeslamInputError(path, "resolution", f"got {res:g} m; allowed: a cell of "
+                               f"[{MIN_CELL_M:g}, {MAX_CELL_M:g}] m")
+    if min(spec.width_m, spec.height_m) < MIN_WORLD_SIDE_M or \
+            min(spec.nx, spec.ny) < MIN_WORLD_SIDE_CELLS:
+        raise EeslamInputError(path, "dimensions", f"{spec.nx} x {spec.ny} cells "
+                               f"({spec.width_m:g} x {spec.height_m:g} m); allowed: at least "
+                               f"{MIN_WORLD_SIDE_CELLS} cells and {MIN_WORLD_SIDE_M:g} m a side")
+    check_grid_size(spec.nx, spec.ny, path)
+
+
 def check_grid_size(nx: int, ny: int, path: PathLike, field: str = "dimensions") -> None:
     """Refuse grids with more than :data:`MAX_CELLS_TOTAL` cells."""
     if nx * ny > MAX_CELLS_TOTAL:

@@ -22,7 +22,7 @@ import numpy as np
 from eeslam.errors import EeslamInputError
 from eeslam.types import UNKNOWN, OccupancyGrid, Pose2D
 from eeslam.world.base import World
-from eeslam.world.fields import PathLike, as_float, as_int, as_pose
+from eeslam.world.fields import PathLike, as_float, as_int, as_pose, check_world_spec
 from eeslam.world.houseexpo import houseexpo_plan, is_houseexpo
 from eeslam.world.plan import PLAN_DIR, builtin_plan_path, read_plan
 from eeslam.world.ros_map import read_ros_map
@@ -87,7 +87,9 @@ def grid_world(
     occupied_min_value: int = 50,
     path: PathLike = None,
 ) -> World:
-    """A world from a ROS grid: obstacles are unknown cells and cells ``>= occupied_min_value``."""
+    """A world from a ROS grid: obstacles are unknown cells and cells ``>= occupied_min_value``;
+    a grid no run can mean anything in (1 x 1 cells, 1e6 m cells) is refused first."""
+    check_world_spec(grid.spec, path)
     clearance, seed_int = _common(start_clearance_m, seed, path)
     data = np.asarray(grid.data)
     occupied = (data == UNKNOWN) | (data >= occupied_min_value) | (data < UNKNOWN)

@@ -51,7 +51,8 @@ def load_yaml(path: str | Path) -> Any:
     try:
         return yaml12.safe_load(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError, ValueError, RecursionError) as exc:
-        raise EeslamInputError(path, "file", f"cannot read YAML: {exc}") from None
+        raise EeslamInputError(path, "file", "cannot read YAML: " + " ".join(str(exc).split())
+                               ) from None
 
 
 def _image_path(value: Any, yaml_path: Path) -> Path:
