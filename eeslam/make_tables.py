@@ -24,7 +24,6 @@ succeeded and every run finished.
 
 from __future__ import annotations
 
-import argparse
 import importlib.util
 import json
 import os
@@ -210,11 +209,14 @@ def run_pipeline(experiment: str = "paper", seeds: int | None = None, workers: i
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m eeslam.make_tables``."""
-    parser = argparse.ArgumentParser(prog="python -m eeslam.make_tables",
-                                     description=__doc__.split("\n")[0])
+    from eeslam.cli.argtypes import OneLineParser, number
+
+    parser = OneLineParser(prog="python -m eeslam.make_tables",
+                           description=__doc__.split("\n")[0])
     parser.add_argument("--experiment", default="paper")
-    parser.add_argument("--seeds", type=int, default=None)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--seeds", type=number(1, 10_000, integer=True), default=None)
+    parser.add_argument("--workers", type=number(1, 1024, integer=True),
+                        default=os.cpu_count() or 1)
     parser.add_argument("--out", type=Path, default=Path("paper_tables"))
     parser.add_argument("--results", type=Path, default=Path("results"))
     parser.add_argument("--skip-runs", action="store_true", help="tables from existing runs")

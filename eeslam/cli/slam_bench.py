@@ -18,15 +18,14 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import math
 import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import yaml
 
+from eeslam.cli.argtypes import OneLineParser, number
 from eeslam.config_rules import SLAM_RULES, check_finite, check_grid_cells, check_rules
 from eeslam.datasets.carmen import read_laser_log
 from eeslam.datasets.relations import read_relations
@@ -156,50 +155,27 @@ def _scores(run: LogRun, rel: Any, args: argparse.Namespace) -> dict[str, Any]:
     return out
 
 
-class _OneLineParser(argparse.ArgumentParser):
-    """argparse whose errors are one line on stderr (no usage block), exit code 2."""
-
-    def error(self, message: str) -> Any:
-        self.exit(2, f"{self.prog}: error: {message}\n")
-
-
-def _number(low: float, high: float, integer: bool = False) -> Callable[[str], float]:
-    """An argparse type: a finite number (an integer if ``integer``) in ``[low, high]``."""
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            value = math.nan
-        if not (math.isfinite(value) and low <= value <= high) or (integer and
-                                                                   value != int(value)):
-            kind = "an integer" if integer else "a number"
-            raise argparse.ArgumentTypeError(f"got {text!r:.40}; allowed: {kind} in "
-                                             f"[{low:g}, {high:g}]")
-        return int(value) if integer else value
-    return parse
-
-
 def parser() -> argparse.ArgumentParser:
-    p = _OneLineParser(prog="eeslam-slam-bench", description=__doc__.split("\n")[0])
+    p = OneLineParser(prog="eeslam-slam-bench", description=__doc__.split("\n")[0])
     p.add_argument("--log", required=True, help="CARMEN log or JSON scan dump")
     p.add_argument("--relations", required=True, help="Kümmerle et al. relations file")
     p.add_argument("--backend", required=True, choices=["graph", "rbpf"])
     p.add_argument("--reference", default=None, help="reference trajectory (JSON dump or TUM)")
     p.add_argument("--skip-bad-lines", action="store_true", help="skip and count bad lines")
-    p.add_argument("--match-tolerance-s", type=_number(0.0, 1e6), default=0.01,
+    p.add_argument("--match-tolerance-s", type=number(0.0, 1e6), default=0.01,
                    help="max |t_relation - t_scan| to pair a relation with a scan (s)")
-    p.add_argument("--time-offset-s", type=_number(-1e12, 1e12), default=0.0,
+    p.add_argument("--time-offset-s", type=number(-1e12, 1e12), default=0.0,
                    help="added to the log's timestamps before matching relations (s)")
-    p.add_argument("--resolution-m", type=_number(0.01, 1.0), default=0.05,
+    p.add_argument("--resolution-m", type=number(0.01, 1.0), default=0.05,
                    help="map cell size when the backend does not set one (m)")
-    p.add_argument("--margin-m", type=_number(0.0, 1000.0), default=35.0,
+    p.add_argument("--margin-m", type=number(0.0, 1000.0), default=35.0,
                    help="map margin around odometry (m)")
-    p.add_argument("--seed", type=_number(0, 2**32 - 1, integer=True), default=0)
-    p.add_argument("--max-scans", type=_number(1, 1e12, integer=True), default=None,
+    p.add_argument("--seed", type=number(0, 2**32 - 1, integer=True), default=0)
+    p.add_argument("--max-scans", type=number(1, 1e12, integer=True), default=None,
                    help="feed only the first N scans (N >= 1; default: all)")
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
                    help="override a backend config value (YAML syntax), repeatable")
-    p.add_argument("--every", type=_number(1, 1e9, integer=True), default=1,
+    p.add_argument("--every", type=number(1, 1e9, integer=True), default=1,
                    help="feed every N-th scan (N >= 1; odometry spans the skipped ones)")
     p.add_argument("--save-trajectory", default=None,
                    help="write the estimate as TUM (t x y z qx qy qz qw), for evo_ape")

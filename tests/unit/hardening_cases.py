@@ -66,10 +66,12 @@ def try_case(case: Case, tmp: Path) -> Outcome:
     except SystemExit as exc:  # an argparse refusal inside a main()
         rc, text = int(exc.code or 0), ""
     except Exception:  # noqa: BLE001 - the thing under test
-        return Outcome(False, 1, traceback.format_exc(limit=3))
+        rc, text = 1, traceback.format_exc(limit=3)
     text = text.strip()
     if marker.exists():
-        return Outcome(False, rc, f"CODE RAN ({text})")
+        return Outcome(False, rc, f"CODE RAN ({text.splitlines()[-1] if text else ''})")
+    if rc == 1 and "Traceback" in text:
+        return Outcome(False, 1, text)
     if case.needle is None:
         return Outcome(rc == 0, rc, text.splitlines()[-1] if text else "ok")
     ok = (rc == 2 and case.needle in text and "\n" not in text and "Traceback" not in text)
