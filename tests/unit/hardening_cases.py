@@ -460,7 +460,7 @@ def temp_names(tmp: Path) -> tuple[int, str]:
 
     atomic_write_via(tmp / "f.png", outer)
     distinct = len(set(seen)) == 2 and (tmp / "f.png").read_text() == "a"
-    return (0 if distinct else 1), f"temporary names {seen}"
+    return (0 if distinct else 1), f"{len(set(seen))} distinct temporary names, whole file kept"
 
 
 # ----------------------------------------------------------------------------- the table
