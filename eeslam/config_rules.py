@@ -162,7 +162,7 @@ def _leaves(node: Any, prefix: str) -> Iterator[tuple[str, Any]]:
         for k in node.keys():
             if OmegaConf.is_missing(node, k):
                 continue
-            yield from _leaves(node[k], f"{prefix}.{k}" if prefix else str(k))
+            yield from _leaves(node[k], f"{prefix}.{k!s}" if prefix else str(k))
     elif isinstance(node, ListConfig):
         for i in range(len(node)):
             yield from _leaves(node[i], f"{prefix}[{i}]")

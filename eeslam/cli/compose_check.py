@@ -87,7 +87,7 @@ def first_error(config_dir: Path, config_name: str, argv: Sequence[str],
             for job in jobs:
                 cfg = compose(config_name, overrides=job, return_hydra_config=True)
                 if check is not None:
-                    job_cfg = OmegaConf.masked_copy(cfg, [k for k in cfg if k != "hydra"])
+                    job_cfg = OmegaConf.masked_copy(cfg, [str(k) for k in cfg if k != "hydra"])
                     check(job_cfg)
     except EeslamInputError as exc:
         return "config", " ".join(str(exc).split())
