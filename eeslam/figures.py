@@ -22,7 +22,6 @@ manifest naming every figure made and every one that could not be (with the reas
 
 from __future__ import annotations
 
-import argparse
 import logging
 import os
 import sys
@@ -33,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from eeslam.cli.argtypes import OneLineParser
 from eeslam.errors import EeslamInputError
 from eeslam.metrics.tum import read_tum
 from eeslam.recording import atomic_write_json, is_finished, read_map, read_metrics
@@ -414,7 +414,7 @@ def make_figures(results_dir: Path, out_dir: Path, checkpoints_dir: Path,
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m eeslam.figures RESULTS_DIR [--out DIR] [--checkpoints DIR]``."""
-    parser = argparse.ArgumentParser(prog="python -m eeslam.figures")
+    parser = OneLineParser(prog="python -m eeslam.figures")
     parser.add_argument("results_dir", type=Path)
     parser.add_argument("--out", type=Path, default=Path("paper_tables"))
     parser.add_argument("--checkpoints", type=Path, default=Path("results/checkpoints"))

@@ -74,7 +74,7 @@ def _python_module_stage(name: str, module: str, args: Sequence[str], capture_to
 def _read_json(path: Path) -> dict:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError):
+    except (OSError, ValueError):  # missing, not UTF-8 or not JSON: the report says nothing
         return {}
     return data if isinstance(data, dict) else {}
 

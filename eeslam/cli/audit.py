@@ -2,19 +2,19 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import logging
 import sys
 from pathlib import Path
 
 from eeslam.audit import format_report, run_audit
+from eeslam.cli.argtypes import OneLineParser
 from eeslam.errors import EeslamInputError
 from eeslam.report.published import PUBLISHED_DIR
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="eeslam-audit", description=__doc__)
+    parser = OneLineParser(prog="eeslam-audit", description=__doc__)
     parser.add_argument("--json", action="store_true", help="print the findings as a JSON list")
     parser.add_argument("--published", type=Path, default=PUBLISHED_DIR,
                         help="folder with table2.csv, table3.csv, table4.csv, environments.csv")

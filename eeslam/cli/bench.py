@@ -9,7 +9,6 @@ every requested area ran, 1 otherwise, 2 for an unknown area name given on the c
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import importlib.util
 import logging
@@ -18,6 +17,8 @@ import sys
 import time
 from collections.abc import Sequence
 from typing import Any
+
+from eeslam.cli.argtypes import OneLineParser
 
 AREAS: tuple[str, ...] = ("sim", "slam", "planning", "metrics", "train", "sweep")
 
@@ -56,7 +57,7 @@ def _ratio(result: object) -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point."""
-    parser = argparse.ArgumentParser(prog="eeslam-bench", description=__doc__.split("\n")[0])
+    parser = OneLineParser(prog="eeslam-bench", description=__doc__.split("\n")[0])
     parser.add_argument("areas", nargs="*", help=f"subset of {', '.join(AREAS)} (default: all)")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")

@@ -25,7 +25,6 @@ convention; every other score is at ``scores.<mc|truth>.<name>`` (e.g.
 
 from __future__ import annotations
 
-import argparse
 import math
 import sys
 from collections.abc import Mapping, Sequence
@@ -35,6 +34,7 @@ from typing import Any
 
 import yaml
 
+from eeslam.cli.argtypes import OneLineParser
 from eeslam.errors import EeslamInputError
 from eeslam.paths import CONF_DIR
 from eeslam.report.results import load_results
@@ -181,7 +181,7 @@ def check_runs(runs: Sequence[RunMetrics], problems: Sequence[str], results_dir:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point; returns the exit code (0 ok, 1 violations, 2 bad input)."""
-    parser = argparse.ArgumentParser(prog="eeslam-check", description=__doc__.split("\n")[0])
+    parser = OneLineParser(prog="eeslam-check", description=__doc__.split("\n")[0])
     parser.add_argument("results_dir", type=Path, help="an experiment folder, e.g. results/ci")
     parser.add_argument("--thresholds", type=Path, default=DEFAULT_THRESHOLDS)
     parser.add_argument("--experiment", default=None,

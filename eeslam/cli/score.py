@@ -8,18 +8,18 @@ reused. ``eeslam-tables`` and ``eeslam-run -m`` (after a multirun) call the same
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from eeslam.cli.argtypes import OneLineParser
 from eeslam.errors import EeslamInputError
 from eeslam.report.scoring import score_results
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point; 0 on success, 2 on bad input."""
-    p = argparse.ArgumentParser(prog="eeslam-score", description=__doc__.split("\n")[0])
+    p = OneLineParser(prog="eeslam-score", description=__doc__.split("\n")[0])
     p.add_argument("results_dir", type=Path, help="an experiment folder, e.g. results/paper")
     p.add_argument("--reference-method", default="MC",
                    help="the method whose map is the reference (default MC)")

@@ -6,18 +6,18 @@ input."""
 
 from __future__ import annotations
 
-import argparse
 import logging
 import sys
 from pathlib import Path
 
+from eeslam.cli.argtypes import OneLineParser
 from eeslam.errors import EeslamInputError
 from eeslam.metrics.cost import REPORTED_COST_FORMULAS
 from eeslam.report.make import make_tables
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="eeslam-tables", description=__doc__)
+    p = OneLineParser(prog="eeslam-tables", description=__doc__)
     p.add_argument("results_dir", type=Path,
                    help="an experiment folder (<env>/<method>/<variant>/seed=<k>/ run folders)")
     p.add_argument("--out", type=Path, default=Path("paper_tables"), help="output folder")

@@ -16,6 +16,8 @@ from typing import Any
 
 from tqdm import tqdm
 
+from eeslam.errors import EeslamInputError
+
 LOG_FIELDS = ("episode", "global_step", "env", "return", "length", "termination", "collided",
               "completeness", "collision_rate_window", "collision_rate_cum",
               "completeness_window", "wall_s")
@@ -27,8 +29,13 @@ def _truncate(path: Path, fields: tuple[str, ...], keep: int) -> list[dict[str, 
     """Keep the header and the first ``keep`` rows of ``path`` (rewritten); returns them."""
     rows: list[dict[str, str]] = []
     if path.is_file():
-        with path.open(newline="") as f:
-            rows = list(csv.DictReader(f))[:keep]
+        try:
+            with path.open(newline="", encoding="utf-8") as f:
+                rows = list(csv.DictReader(f))[:keep]
+        except (UnicodeDecodeError, csv.Error) as exc:
+            raise EeslamInputError(path, "file", "not a readable CSV log ("
+                                   f"{' '.join(str(exc).split())[:120]}); remove the run "
+                                   "folder to start afresh") from None
     with path.open("w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()

@@ -682,6 +682,48 @@ def _cases() -> list[Case]:
     add("pickle:config.yaml", CODE, "run folder reuse", "config.yaml with a !!python tag",
         "unreadable settings", stored_config)
 
+    # --- other CLIs' arguments and files
+    def cli(mod: str, *argv: str) -> Callable[[Path], tuple[int, str]]:
+        def run(tmp: Path) -> tuple[int, str]:
+            import importlib
+
+            main = importlib.import_module(mod).main
+            return _main(main, [a.replace("TMP", str(tmp)) for a in argv])
+        return run
+
+    add("tables:--convention nope", TRACE, "eeslam-tables", "an unknown --convention",
+        "argument --convention", cli("eeslam.cli.tables", "TMP", "--convention", "nope"))
+    add("check:no folder", TRACE, "eeslam-check", "a results folder that does not exist",
+        "no such folder", cli("eeslam.cli.check", "TMP/nope"))
+    add("make_tables:--seeds 0", SILENT, "make tables", "SEEDS=0", "--seeds: got '0'",
+        cli("eeslam.make_tables", "--seeds", "0"))
+    add("make_tables:--workers -1", SILENT, "make tables", "WORKERS=-1", "--workers",
+        cli("eeslam.make_tables", "--workers", "-1"))
+
+    def thresholds(text: str) -> Callable[[Path], tuple[int, str]]:
+        def run(tmp: Path) -> tuple[int, str]:
+            from eeslam.cli.check import load_thresholds
+
+            (tmp / "t.yaml").write_text(text)
+            load_thresholds(tmp / "t.yaml")
+            return 0, ""
+        return run
+
+    add("thresholds:1e-3", LEGIT, "eeslam-check --thresholds", "a bound written max: 1e-3",
+        None, thresholds("experiments: {ci: {'*': {'*': {ate_rmse_m: {max: 1e-3}}}}}\n"))
+    add("thresholds:.inf", SILENT, "eeslam-check --thresholds", "a bound of .inf",
+        "not a finite number", thresholds("experiments: {ci: {'*': {'*': {x: {max: .inf}}}}}\n"))
+
+    def train_log(tmp: Path) -> tuple[int, str]:
+        from eeslam.training.logger import LOG_FIELDS, _truncate
+
+        (tmp / "train_log.csv").write_bytes(b"global_step,episode\n1,\xff\xfe\n")
+        _truncate(tmp / "train_log.csv", LOG_FIELDS, 5)
+        return 0, ""
+
+    add("train_log:not utf-8", TRACE, "eeslam-train (resume)",
+        "a train_log.csv with non-UTF-8 bytes", "not a readable CSV log", train_log)
+
     # --- concurrency
     add("lock:second writer", CONC, R, "a second writer of a running run folder",
         "another process is running this run", second_writer)
