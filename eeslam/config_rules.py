@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Mapping
+from dataclasses import replace
 from typing import Any
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
@@ -124,8 +125,7 @@ TRAIN_RULES: tuple[Rule, ...] = (
 )
 
 AGENT_RULES: tuple[Rule, ...] = (
-    *(Rule("agent.train." + r.key, r.kind, r.low, r.high, r.nullable, r.open_low, r.open_high)
-      for r in TRAIN_RULES),
+    *(replace(r, key="agent.train." + r.key) for r in TRAIN_RULES),
     Rule("agent.explore_threshold", "float", 0.0, 1.0, open_low=True),
     Rule("agent.exploit_done_threshold", "float", 0.0, 1.0, open_low=True),
     _count("agent.exploit_max_steps", 0, 10**9), _prob("agent.epsilon", closed=True),
@@ -203,8 +203,7 @@ def check_rules(cfg: Any, rules: tuple[Rule, ...], prefix: str = "") -> None:
         value = _select(cfg, rule.key)
         if value is _ABSENT or value == "???":
             continue
-        named = Rule(prefix + rule.key, rule.kind, rule.low, rule.high, rule.nullable,
-                     rule.open_low, rule.open_high) if prefix else rule
+        named = replace(rule, key=prefix + rule.key) if prefix else rule
         check_value(named, value)
 
 

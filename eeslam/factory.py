@@ -79,7 +79,8 @@ def _instantiate(node: Any, group: str, drop: Iterable[str] = META_KEYS, **kwarg
         cause = exc.__cause__
         if isinstance(cause, EeslamInputError):
             raise cause from None
-        raise EeslamInputError(None, f"{group}._target_", f"cannot instantiate: {exc}") from exc
+        why = " ".join(str(exc).split())  # Hydra's message spans lines
+        raise EeslamInputError(None, f"{group}._target_", f"cannot instantiate: {why}") from exc
 
 
 def build_world(env_cfg: Any) -> World:

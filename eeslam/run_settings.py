@@ -21,7 +21,8 @@ from eeslam.errors import EeslamInputError
 @dataclass(frozen=True)
 class Rule:
     """One key: ``kind`` is ``"int"``, ``"float"``, ``"bool"`` or ``"str"``; bounds inclusive
-    unless ``open_low`` / ``open_high``; ``nullable`` allows ``null``."""
+    unless ``open_low`` / ``open_high``; ``nullable`` allows ``null``; a ``"str"`` with
+    ``choices`` must be one of them."""
 
     key: str
     kind: str
@@ -30,6 +31,7 @@ class Rule:
     nullable: bool = False
     open_low: bool = False
     open_high: bool = False
+    choices: tuple[str, ...] = ()
 
 
 RULES: tuple[Rule, ...] = (
@@ -41,12 +43,18 @@ RULES: tuple[Rule, ...] = (
     Rule("figure", "bool"),
     Rule("force", "bool"),
     Rule("experiment_name", "str"),
+    Rule("video", "bool"),
+    Rule("video_every_steps", "int", 1, 1_000_000),
+    Rule("video_fps", "float", 0.0, 1000.0, open_low=True),
+    Rule("video_format", "str", choices=("mp4", "gif")),
 )
 
 
 def _allowed(rule: Rule) -> str:
     kind = {"int": "an integer", "float": "a number", "bool": "true or false",
             "str": "a name"}[rule.kind]
+    if rule.choices:
+        kind = "one of " + ", ".join(rule.choices)
     if rule.low is None:
         span = ""
     else:
@@ -60,6 +68,8 @@ def _ok_type(rule: Rule, value: Any) -> bool:
     if rule.kind == "bool":
         return isinstance(value, bool)
     if rule.kind == "str":
+        if rule.choices:
+            return value in rule.choices
         return isinstance(value, str) and value.strip() != "" and "/" not in value
     if isinstance(value, bool):
         return False

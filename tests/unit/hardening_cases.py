@@ -151,6 +151,23 @@ def map_world(yaml_text: str | bytes, n: int = 60, fill: int = 254
     return run
 
 
+def build(*overrides: str) -> Callable[[Path], tuple[int, str]]:
+    """What ``eeslam-run`` builds (world, env, policy), and its first step."""
+    def run(tmp: Path) -> tuple[int, str]:
+        from hydra import compose, initialize_config_dir
+
+        from eeslam import factory
+
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            cfg = compose("config", overrides=list(overrides))
+        from eeslam.rollout import run_episode
+
+        env = factory.build_env(cfg)
+        run_episode(env, factory.build_policy(cfg, env), np.random.default_rng(0), 1)
+        return 0, ""
+    return run
+
+
 def _map_yaml(resolution: str = "0.05", extra: str = "") -> str:
     return (f"image: room.pgm\nresolution: {resolution}\norigin: [0, 0, 0]\n"
             f"occupied_thresh: 0.65\nfree_thresh: 0.196\n{extra}")
@@ -494,6 +511,11 @@ def _cases() -> list[Case]:
         ("env=nope", "Could not find 'env/nope'", TRACE),
         ("nosuchkey=3", "Could not override 'nosuchkey'", TRACE),
         ("slam.resolution_m=1e-6", "Could not override 'slam.resolution_m'", TRACE),
+        ("video_every_steps=0", "video_every_steps: got 0", TRACE),
+        ("video_fps=0", "video_fps: got 0", SILENT),
+        ("video_format=avi", "video_format: got 'avi'; allowed: one of mp4, gif", SILENT),
+        ("max_steps=99999999999", "max_steps", SILENT),
+        ("env.start=[1,2,nan]", "env.start[2]: got nan", SILENT),
     ]:
         add(f"run:{ov}", kind, R, ov, needle, entry("config", ov))
     # --- config entry: group values
@@ -538,12 +560,26 @@ def _cases() -> list[Case]:
     for ovs in [(), ("seed=7",), ("max_steps=1",), ("map_done_threshold=1.0",),
                 ("seed=4294967295",), ("slam=rbpf", "slam.n_particles=1"),
                 ("env.resolution_m=0.025",), ("slam=graph", "slam.submaps.resolution_m=0.1"),
-                ("-m", "env=env1,env2", "method=FD,MC"), ("agent=ddpg_bee",), ("method=Ours",)]:
+                ("-m", "env=env1,env2", "method=FD,MC"), ("agent=ddpg_bee",), ("method=Ours",),
+                ("video=true", "video_format=gif", "video_fps=5")]:
         add(f"run-ok:{' '.join(ovs)}", LEGIT, R, " ".join(ovs) or "(defaults)", None,
             entry("config", *ovs))
     for ovs in [(), ("agent=d3qn_dopt",), ("agent.train.total_env_steps=1",)]:
         add(f"train-ok:{' '.join(ovs)}", LEGIT, T, " ".join(ovs) or "(defaults)", None,
             entry("train", *ovs))
+
+    # --- values only the component can judge (checked when it is built)
+    for ovs, needle, kind in [
+        (("env=generated", "env.area_m2=1e9"), "env.area_m2: must lie in [20.0, 150.0]", SILENT),
+        (("env.start=abc",), "start: expected a list of numbers", TRACE),
+        (("env.start=[0,0,0]",), "inside a wall", SILENT),
+        (("sim.collision_rule=nope",), "sim.collision_rule", SILENT),
+        (("env_class=os.system",), "env_class: cannot import os.system", CODE),
+        (("agent=ddpg_bee", "agent.obs.n_scan=7"), "net.n_scan: trained on 180", TRACE),
+        (("reward=bee", "reward.heading_source=x"), "heading_source must be", SILENT),
+    ]:
+        add(f"build:{' '.join(ovs)}", kind, R, " ".join(ovs), needle, build(*ovs))
+    add("build:defaults", LEGIT, R, "(defaults: env1, FD, oracle)", None, build())
 
     # --- worlds (env=map env.path=FILE)
     w = f"{R} env=map"
