@@ -488,13 +488,11 @@ D3QN_PT = "results/checkpoints/d3qn_dopt/policy.pt"
 NAN, INF = float("nan"), float("inf")
 
 
-def _cases() -> list[Case]:
-    c: list[Case] = []
+#: ``add(id, kind, how, what, needle, run)`` of :func:`_cases`.
+Add = Callable[[str, str, str, str, Any, Callable[[Path], tuple[int, str]]], None]
 
-    def add(id_: str, kind: str, how: str, what: str, needle: str | None,
-            run: Callable[[Path], tuple[int, str]]) -> None:
-        c.append(Case(id_, kind, how, what, needle, run))
 
+def _config_top(add: Add) -> None:
     # --- config entry: top-level settings (issue's examples first)
     for ov, needle, kind in [
         ("seed=abc", "seed: got 'abc'", TRACE), ("seed=-1", "seed: got -1", TRACE),
@@ -518,6 +516,9 @@ def _cases() -> list[Case]:
         ("env.start=[1,2,nan]", "env.start[2]: got nan", SILENT),
     ]:
         add(f"run:{ov}", kind, R, ov, needle, entry("config", ov))
+
+
+def _config_groups(add: Add) -> None:
     # --- config entry: group values
     for ovs, needle, kind in [
         (("slam=rbpf", "slam.n_particles=0"), "slam.n_particles: got 0", TRACE),
@@ -568,6 +569,8 @@ def _cases() -> list[Case]:
         add(f"train-ok:{' '.join(ovs)}", LEGIT, T, " ".join(ovs) or "(defaults)", None,
             entry("train", *ovs))
 
+
+def _built(add: Add) -> None:
     # --- values only the component can judge (checked when it is built)
     for ovs, needle, kind in [
         (("env=generated", "env.area_m2=1e9"), "env.area_m2: must lie in [20.0, 150.0]", SILENT),
@@ -581,6 +584,8 @@ def _cases() -> list[Case]:
         add(f"build:{' '.join(ovs)}", kind, R, " ".join(ovs), needle, build(*ovs))
     add("build:defaults", LEGIT, R, "(defaults: env1, FD, oracle)", None, build())
 
+
+def _worlds(add: Add) -> None:
     # --- worlds (env=map env.path=FILE)
     w = f"{R} env=map"
     add("map:1x1", SILENT, w, "a 1 x 1 map", "dimensions: 1 x 1 cells",
@@ -605,6 +610,8 @@ def _cases() -> list[Case]:
     add("map:python tag", CODE, w, "YAML with !!python/object/apply", "cannot read YAML",
         map_world(_map_yaml(extra=f"mode: {_yaml_exec(Path('MARKER'))}\n")))
 
+
+def _logs(add: Add) -> None:
     # --- laser logs and eeslam-slam-bench
     add("bench:nan beam count", TRACE, SB, "CARMEN line with beam count nan", "line 1: bad beam",
         bench(_edit(0, 1, "nan")))
@@ -673,6 +680,8 @@ def _cases() -> list[Case]:
     add("relations:nan", SILENT, "relations reader", "a NaN delta", "line 1: non-finite",
         reader(_relations_reader, b"1 2 nan 0 0 0 0 0\n", "r.txt"))
 
+
+def _results(add: Add) -> None:
     # --- a finished folder with a bad metrics.json (check, score, tables)
     bad_metrics: list[tuple[str, bytes | Callable[[dict], dict], str]] = [
         ("not utf-8", b"\xff\xfe{", "metrics.json"), ("corrupt", b'{"run": {', "metrics.json"),
@@ -690,6 +699,8 @@ def _cases() -> list[Case]:
     add("score:legit", LEGIT, "eeslam-score", "a finished folder as written", None,
         results("score", lambda d: d))
 
+
+def _checkpoints(add: Add) -> None:
     # --- checkpoints: non-finite weights, malformed files, planted pickles
     add("policy:ddpg nan", TRACE, f"{R} agent=ddpg_bee", "policy.pt with NaN actor weights",
         "non-finite", _policy_with("actor", DDPG_PT, NAN))
@@ -718,6 +729,8 @@ def _cases() -> list[Case]:
     add("pickle:config.yaml", CODE, "run folder reuse", "config.yaml with a !!python tag",
         "unreadable settings", stored_config)
 
+
+def _other_clis(add: Add) -> None:
     # --- other CLIs' arguments and files
     def cli(mod: str, *argv: str) -> Callable[[Path], tuple[int, str]]:
         def run(tmp: Path) -> tuple[int, str]:
@@ -760,11 +773,25 @@ def _cases() -> list[Case]:
     add("train_log:not utf-8", TRACE, "eeslam-train (resume)",
         "a train_log.csv with non-UTF-8 bytes", "not a readable CSV log", train_log)
 
+
+def _concurrency(add: Add) -> None:
     # --- concurrency
     add("lock:second writer", CONC, R, "a second writer of a running run folder",
         "another process is running this run", second_writer)
     add("temp:unique names", CONC, "figures / TUM writers",
         "two writers of one file at once", None, temp_names)
+
+
+def _cases() -> list[Case]:
+    c: list[Case] = []
+
+    def add(id_: str, kind: str, how: str, what: str, needle: str | None,
+            run: Callable[[Path], tuple[int, str]]) -> None:
+        c.append(Case(id_, kind, how, what, needle, run))
+
+    for section in (_config_top, _config_groups, _built, _worlds, _logs, _results,
+                    _checkpoints, _other_clis, _concurrency):
+        section(add)
     return c
 
 
