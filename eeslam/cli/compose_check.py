@@ -60,6 +60,17 @@ def _jobs(overrides: Sequence[str]) -> Iterator[list[str]]:
             yield [*fixed, *firsts[:i], f"{key}={v}", *firsts[i + 1:]]
 
 
+def _with_sweeper_params(config_name: str, overrides: list[str], jobs: list[list[str]]
+                         ) -> list[list[str]]:
+    """The jobs of the command line plus the values of ``hydra.sweeper.params`` (set by an
+    experiment file), which the command line overrides key by key as Hydra's sweeper does."""
+    cfg = compose(config_name, overrides=jobs[0], return_hydra_config=True)
+    params = OmegaConf.select(cfg, "hydra.sweeper.params", default=None) or {}
+    given = {o.split("=", 1)[0].lstrip("+~") for o in overrides if "=" in o}
+    extra = [f"{k}={v}" for k, v in params.items() if str(k) not in given]
+    return list(_jobs([*overrides, *extra])) if extra else jobs
+
+
 def composition_error(config_dir: Path, config_name: str, argv: Sequence[str]) -> str | None:
     """The one-line composition error of a command line (``None`` when it composes)."""
     found = first_error(config_dir, config_name, argv)
@@ -84,6 +95,8 @@ def first_error(config_dir: Path, config_name: str, argv: Sequence[str],
     try:
         with initialize_config_dir(config_dir=str(config_dir), version_base="1.3",
                                    job_name="check"):
+            if {"-m", "--multirun"} & set(argv):  # an experiment's own sweep, too
+                jobs = _with_sweeper_params(config_name, overrides, jobs)
             for job in jobs:
                 cfg = compose(config_name, overrides=job, return_hydra_config=True)
                 if check is not None:

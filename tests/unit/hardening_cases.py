@@ -570,7 +570,24 @@ def _config_groups(add: Add) -> None:
             entry("train", *ovs))
 
 
+def experiment_sweep(values: str) -> Callable[[Path], tuple[int, str]]:
+    """``eeslam-run -m +experiment=mine`` where ``mine`` sweeps ``seed: <values>``."""
+    def run(tmp: Path) -> tuple[int, str]:
+        (tmp / "experiment").mkdir()
+        (tmp / "experiment" / "mine.yaml").write_text(
+            f"# @package _global_\nexperiment_name: mine\nhydra:\n  sweeper:\n    params:\n"
+            f"      seed: {values}\n      env: env1\n")
+        return entry("config", "-m", f"hydra.searchpath=[file://{tmp}]", "+experiment=mine")(tmp)
+    return run
+
+
 def _built(add: Add) -> None:
+    # --- an experiment file's own sweep (hydra.sweeper.params), checked before Hydra starts
+    add("run:experiment sweeps seed 0,1.5", SILENT, f"{R} -m +experiment=FILE",
+        "an experiment file sweeping seed: 0,1.5", "seed: got 1.5", experiment_sweep("0,1.5"))
+    add("run-ok:experiment sweeps seed 0,1", LEGIT, f"{R} -m +experiment=FILE",
+        "an experiment file sweeping seed: 0,1", None, experiment_sweep("0,1"))
+
     # --- values only the component can judge (checked when it is built)
     for ovs, needle, kind in [
         (("env=generated", "env.area_m2=1e9"), "env.area_m2: must lie in [20.0, 150.0]", SILENT),
