@@ -377,7 +377,7 @@ def _sb3_model(root: str) -> Path:
     return Path(root) / "ppo.zip"
 
 
-def planted_sb3(entry_name: str) -> Callable[[Path], tuple[int, str]]:
+def planted_sb3(entry_name: str, algo: str = "auto") -> Callable[[Path], tuple[int, str]]:
     """An SB3 zip whose ``data`` entry (or ``policy.pth``) holds a pickle that runs code."""
     def run(tmp: Path) -> tuple[int, str]:
         from eeslam.sb3.policy import load_model
@@ -399,7 +399,7 @@ def planted_sb3(entry_name: str) -> Callable[[Path], tuple[int, str]]:
                     buf.write((tmp / "p.pt").read_bytes())
                     data = buf.getvalue()
                 zo.writestr(item, data)
-        load_model(dst)
+        load_model(dst, algo)
         return 0, ""
     return run
 
@@ -739,6 +739,9 @@ def _checkpoints(add: Add) -> None:
             f"SB3 zip with a payload in {entry_name}",
             None if entry_name == "lr_schedule" else "planted.zip",
             planted_sb3(entry_name))
+    add("pickle:sb3 policy_class algo=ppo", CODE, f"{R} agent=sb3 agent.algo=ppo",
+        "SB3 zip with a payload in policy_class, algorithm given", "data.policy_class",
+        planted_sb3("policy_class", "ppo"))
     add("sb3:legit", LEGIT, f"{R} agent=sb3", "an SB3 PPO zip acts as SB3's own load", None,
         sb3_legit)
     add("pickle:thresholds", CODE, "eeslam-check --thresholds",
