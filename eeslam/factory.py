@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import importlib
 import logging
+import sys
 from collections.abc import Iterable
 from typing import Any
 
@@ -78,14 +79,20 @@ def _instantiate(node: Any, group: str, drop: Iterable[str] = META_KEYS, **kwarg
         cause = exc.__cause__
         if isinstance(cause, EeslamInputError):
             raise cause from None
-        raise EeslamInputError(None, f"{group}._target_", f"cannot instantiate: {exc}") from exc
+        why = " ".join(str(exc).split())  # Hydra's message spans lines
+        raise EeslamInputError(None, f"{group}._target_", f"cannot instantiate: {why}") from exc
 
 
 def build_world(env_cfg: Any) -> World:
-    """Instantiate the world of ``cfg.env`` (its ``name`` key is dropped)."""
+    """Instantiate the world of ``cfg.env`` (its ``name`` key is dropped); a world no run can
+    mean anything in (a 1 x 1 map, a 1e6 m cell) is refused
+    (:func:`eeslam.config_rules.check_world`)."""
+    from eeslam.config_rules import check_world
+
     world = _instantiate(env_cfg, "env")
     if not isinstance(world, World):
         raise EeslamInputError(None, "env._target_", f"did not build a World: {type(world)}")
+    check_world(world)
     return world
 
 
@@ -164,7 +171,26 @@ def build_policy(cfg: DictConfig, env: Any = None) -> Policy:
     policy = _instantiate(cfg.get("agent"), "agent", META_KEYS + AGENT_EXTRA_KEYS)
     if not isinstance(policy, Policy):
         raise EeslamInputError(None, "agent._target_", f"{type(policy)} is not a Policy")
+    _check_finite_networks(policy, cfg)
     return policy
+
+
+def _check_finite_networks(policy: Any, cfg: DictConfig) -> None:
+    """Refuse a learned policy whose loaded networks hold NaN or infinite weights (they would
+    act on garbage, e.g. the argmax of NaN Q-values, instead of failing), naming its file."""
+    torch = sys.modules.get("torch")
+    if torch is None:  # no learned policy was built
+        return
+    agent = cfg.get("agent") or {}
+    source = agent.get("checkpoint") or agent.get("path")
+    nets = [v for v in vars(policy).values() if isinstance(v, torch.nn.Module)]
+    model_policy = getattr(getattr(policy, "model", None), "policy", None)  # an SB3 model
+    if isinstance(model_policy, torch.nn.Module):
+        nets.append(model_policy)
+    for net in nets:
+        for name, tensor in net.state_dict().items():
+            if tensor.is_floating_point() and not bool(torch.isfinite(tensor).all()):
+                raise EeslamInputError(source, name, "non-finite network weights (nan/inf)")
 
 
 def method_name(cfg: DictConfig) -> str:

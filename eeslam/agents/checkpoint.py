@@ -19,6 +19,7 @@ from eeslam.agents.ddpg import DdpgConfig, config_from_dict, config_to_dict
 from eeslam.agents.networks import Actor
 from eeslam.atomic import atomic_write_stream
 from eeslam.errors import EeslamInputError
+from eeslam.training.safe_io import check_finite_weights
 
 POLICY_FORMAT = "eeslam-ddpg-policy"
 POLICY_VERSION = 1
@@ -59,7 +60,8 @@ def load_policy(path: str | Path) -> tuple[Actor, DdpgConfig, dict[str, Any]]:
     try:
         blob = torch.load(p, map_location="cpu", weights_only=True)
     except Exception as exc:  # noqa: BLE001 - any unpickling failure is a corrupt file
-        raise EeslamInputError(p, "checkpoint", f"not a readable torch file ({exc})") from exc
+        why = " ".join(str(exc).split())[:200]
+        raise EeslamInputError(p, "checkpoint", f"not a readable torch file ({why})") from None
     if not isinstance(blob, dict) or blob.get("format") != POLICY_FORMAT:
         raise EeslamInputError(p, "format", f"expected {POLICY_FORMAT!r}")
     if blob.get("version") != POLICY_VERSION:
@@ -70,6 +72,7 @@ def load_policy(path: str | Path) -> tuple[Actor, DdpgConfig, dict[str, Any]]:
         actor = Actor(cfg.net)
     except (KeyError, TypeError, ValueError) as exc:
         raise EeslamInputError(p, "ddpg_config", str(exc)) from exc
+    check_finite_weights(p, "actor", blob.get("actor"))
     try:
         actor.load_state_dict(blob["actor"])
     except (KeyError, RuntimeError, TypeError) as exc:

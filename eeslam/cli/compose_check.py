@@ -9,13 +9,17 @@ choice is tried — and returns the error as one line: ``overrides: Could not fi
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
+from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
+
+from eeslam.errors import EeslamInputError
 
 #: Command-line flags after which Hydra does not compose a job (help, info, shell completion).
 NO_JOB_FLAGS = frozenset({"--help", "-h", "--hydra-help", "--info", "-i", "--cfg", "-c",
@@ -56,20 +60,50 @@ def _jobs(overrides: Sequence[str]) -> Iterator[list[str]]:
             yield [*fixed, *firsts[:i], f"{key}={v}", *firsts[i + 1:]]
 
 
+def _with_sweeper_params(config_name: str, overrides: list[str], jobs: list[list[str]]
+                         ) -> list[list[str]]:
+    """The jobs of the command line plus the values of ``hydra.sweeper.params`` (set by an
+    experiment file), which the command line overrides key by key as Hydra's sweeper does."""
+    cfg = compose(config_name, overrides=jobs[0], return_hydra_config=True)
+    params = OmegaConf.select(cfg, "hydra.sweeper.params", default=None) or {}
+    given = {o.split("=", 1)[0].lstrip("+~") for o in overrides if "=" in o}
+    extra = [f"{k}={v}" for k, v in params.items() if str(k) not in given]
+    return list(_jobs([*overrides, *extra])) if extra else jobs
+
+
 def composition_error(config_dir: Path, config_name: str, argv: Sequence[str]) -> str | None:
     """The one-line composition error of a command line (``None`` when it composes)."""
+    found = first_error(config_dir, config_name, argv)
+    return None if found is None else found[1]
+
+
+def first_error(config_dir: Path, config_name: str, argv: Sequence[str],
+                check: Callable[[Any], None] | None = None) -> tuple[str, str] | None:
+    """Compose every job of a command line and run ``check`` (a validation raising
+    :class:`EeslamInputError`, e.g. :func:`eeslam.run_settings.check_run_settings`) on each.
+
+    Returns ``("overrides", line)`` for a composition error, ``("config", line)`` for a value
+    that ``check`` refuses, ``None`` when every job composes and passes.
+    """
     if NO_JOB_FLAGS & set(argv):
         return None
     overrides = [a for a in argv if not a.startswith("-")]
     try:
         jobs = list(_jobs(overrides))
     except HydraException as exc:
-        return one_line(exc)
+        return "overrides", one_line(exc)
     try:
         with initialize_config_dir(config_dir=str(config_dir), version_base="1.3",
                                    job_name="check"):
+            if {"-m", "--multirun"} & set(argv):  # an experiment's own sweep, too
+                jobs = _with_sweeper_params(config_name, overrides, jobs)
             for job in jobs:
-                compose(config_name, overrides=job, return_hydra_config=True)
+                cfg = compose(config_name, overrides=job, return_hydra_config=True)
+                if check is not None:
+                    job_cfg = OmegaConf.masked_copy(cfg, [str(k) for k in cfg if k != "hydra"])
+                    check(job_cfg)
+    except EeslamInputError as exc:
+        return "config", " ".join(str(exc).split())
     except (HydraException, OmegaConfBaseException, ValueError) as exc:
-        return one_line(exc)
+        return "overrides", one_line(exc)
     return None

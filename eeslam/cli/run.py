@@ -54,9 +54,10 @@ def _task(cfg: DictConfig, outcome: _Outcome) -> dict[str, Any]:
     try:
         return run_one(cfg, out_dir=out_dir, overrides=list(hc.overrides.task))
     except RunBusy as exc:  # another sweep on the same folder runs it: leave it to that one
-        log.warning("%s", exc)
-        if not multirun:
+        if not multirun:  # main() prints the one line
             outcome.error = str(exc)
+        else:
+            log.warning("%s", exc)
         return {"run": {"status": "busy in another process", "error": str(exc)}}
     except (EeslamInputError, OmegaConfBaseException, HydraException) as exc:
         outcome.error = " ".join(str(exc).split())  # one line
@@ -82,7 +83,8 @@ def main() -> None:
         sys.stdout.write(help_text(CONF_DIR))
         return
     from eeslam.cli.callbacks import ScoreAfterMultirun  # also registers ${eeslam_variant:}
-    from eeslam.cli.compose_check import composition_error
+    from eeslam.cli.compose_check import first_error
+    from eeslam.run_settings import check_run_settings
 
     outcome = _Outcome()
 
@@ -95,9 +97,10 @@ def main() -> None:
     args = sys.argv[1:]
     if "--verbose" in args:  # Hydra's own, full composition errors
         sys.argv.remove("--verbose")
-    elif (error := composition_error(CONF_DIR, "config", args)) is not None:
-        print(f"eeslam-run: error: overrides: {error} (--verbose for Hydra's full message)",
-              file=sys.stderr)
+    elif (found := first_error(CONF_DIR, "config", args, check_run_settings)) is not None:
+        kind, error = found
+        hint = " (--verbose for Hydra's full message)" if kind == "overrides" else ""
+        print(f"eeslam-run: error: {kind}: {error}{hint}", file=sys.stderr)
         sys.exit(2)
     multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
     if multirun:

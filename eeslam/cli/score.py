@@ -8,18 +8,18 @@ reused. ``eeslam-tables`` and ``eeslam-run -m`` (after a multirun) call the same
 
 from __future__ import annotations
 
-import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from eeslam.cli.argtypes import OneLineParser
 from eeslam.errors import EeslamInputError
 from eeslam.report.scoring import score_results
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point; 0 on success, 2 on bad input."""
-    p = argparse.ArgumentParser(prog="eeslam-score", description=__doc__.split("\n")[0])
+    p = OneLineParser(prog="eeslam-score", description=__doc__.split("\n")[0])
     p.add_argument("results_dir", type=Path, help="an experiment folder, e.g. results/paper")
     p.add_argument("--reference-method", default="MC",
                    help="the method whose map is the reference (default MC)")
@@ -27,6 +27,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = p.parse_args(argv)
     from tqdm.auto import tqdm
 
+    error = None
     with tqdm(desc="score", unit="run", disable=args.no_progress, file=sys.stderr) as bar:
         def tick(done: int, total: int) -> None:
             bar.total = total
@@ -35,8 +36,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             path = score_results(args.results_dir, args.reference_method, tick)
         except EeslamInputError as exc:
-            print(f"eeslam-score: error: {exc}", file=sys.stderr)
-            return 2
+            error = exc
+    if error is not None:  # after the bar has closed its line
+        print(f"eeslam-score: error: {error}", file=sys.stderr)
+        return 2
     print(path)
     return 0
 

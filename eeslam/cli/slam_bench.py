@@ -27,6 +27,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from eeslam.cli.argtypes import OneLineParser, number
+from eeslam.config_rules import SLAM_RULES, check_finite, check_grid_cells, check_rules
 from eeslam.datasets.carmen import read_laser_log
 from eeslam.datasets.relations import read_relations
 from eeslam.errors import EeslamInputError
@@ -44,6 +46,7 @@ from eeslam.slam.log_runner import (
     subsample,
     write_map_png,
 )
+from eeslam.world import yaml12
 
 log = logging.getLogger(__name__)
 _MISSING = object()
@@ -65,6 +68,8 @@ def build_backend(name: str, overrides: dict[str, Any] | None = None) -> Any:
     assert isinstance(cfg, dict)
     for k in ("name", "method"):
         cfg.pop(k, None)
+    check_finite({"slam": cfg})  # the same ranges as eeslam-run's slam group
+    check_rules({"slam": cfg}, SLAM_RULES)
     return instantiate(cfg, _convert_="all")
 
 
@@ -74,7 +79,11 @@ def _parse_overrides(items: list[str]) -> dict[str, Any]:
         if "=" not in it:
             raise EeslamInputError(None, "--param", f"expected KEY=VALUE, got {it!r}")
         k, v = it.split("=", 1)
-        out[k] = yaml.safe_load(v)
+        try:
+            out[k] = yaml12.safe_load(v)
+        except yaml.YAMLError as exc:  # a !!python tag included: plain values only
+            raise EeslamInputError(None, "--param", f"{k}: not a plain YAML value ("
+                                   f"{' '.join(str(exc).split())[:120]})") from None
     return out
 
 
@@ -109,13 +118,26 @@ class _Progress:
         return getattr(self._backend, name)
 
 
+def _checked_spec(lg: Any, res: float, args: argparse.Namespace) -> Any:
+    """The map grid of the log, refused before allocation when it would be too large (an
+    odometry jump of 1e7 m), and the log refused when fewer than 2 scans would be fed."""
+    n_fed = len(lg.records[: args.max_scans][:: args.every])
+    if n_fed < 2:
+        raise EeslamInputError(args.log, "scans", f"{n_fed} laser scan(s) to feed (after "
+                               "--max-scans/--every); a run needs at least 2")
+    spec = spec_for_log(lg, res, args.margin_m)
+    check_grid_cells(spec.nx, spec.ny, f"odometry extent ({spec.width_m:.4g} x "
+                     f"{spec.height_m:.4g} m at {res:g} m)", args.log)
+    return spec
+
+
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Run one benchmark from parsed arguments; returns the JSON dict."""
     lg = read_laser_log(args.log, skip_bad_lines=args.skip_bad_lines)
     rel = read_relations(args.relations, skip_bad_lines=args.skip_bad_lines)
     backend = build_backend(args.backend, _parse_overrides(args.param))
     res = float(getattr(backend, "res", args.resolution_m))
-    spec = spec_for_log(lg, res, args.margin_m)
+    spec = _checked_spec(lg, res, args)
     fed = _Progress(backend, len(subsample(lg, args.every, args.max_scans)), args.progress)
     try:
         runlog = run_on_log(fed, lg, spec, seed=args.seed, max_scans=args.max_scans,
@@ -158,24 +180,26 @@ def _scores(run: LogRun, rel: Any, args: argparse.Namespace) -> dict[str, Any]:
 
 
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="eeslam-slam-bench", description=__doc__.split("\n")[0])
+    p = OneLineParser(prog="eeslam-slam-bench", description=__doc__.split("\n")[0])
     p.add_argument("--log", required=True, help="CARMEN log or JSON scan dump")
     p.add_argument("--relations", required=True, help="Kümmerle et al. relations file")
     p.add_argument("--backend", required=True, choices=["graph", "rbpf"])
     p.add_argument("--reference", default=None, help="reference trajectory (JSON dump or TUM)")
     p.add_argument("--skip-bad-lines", action="store_true", help="skip and count bad lines")
-    p.add_argument("--match-tolerance-s", type=float, default=0.01,
+    p.add_argument("--match-tolerance-s", type=number(0.0, 1e6), default=0.01,
                    help="max |t_relation - t_scan| to pair a relation with a scan (s)")
-    p.add_argument("--time-offset-s", type=float, default=0.0,
+    p.add_argument("--time-offset-s", type=number(-1e12, 1e12), default=0.0,
                    help="added to the log's timestamps before matching relations (s)")
-    p.add_argument("--resolution-m", type=float, default=0.05,
+    p.add_argument("--resolution-m", type=number(0.01, 1.0), default=0.05,
                    help="map cell size when the backend does not set one (m)")
-    p.add_argument("--margin-m", type=float, default=35.0, help="map margin around odometry (m)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--max-scans", type=int, default=None)
+    p.add_argument("--margin-m", type=number(0.0, 1000.0), default=35.0,
+                   help="map margin around odometry (m)")
+    p.add_argument("--seed", type=number(0, 2**32 - 1, integer=True), default=0)
+    p.add_argument("--max-scans", type=number(1, 1e12, integer=True), default=None,
+                   help="feed only the first N scans (N >= 1; default: all)")
     p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
                    help="override a backend config value (YAML syntax), repeatable")
-    p.add_argument("--every", type=int, default=1,
+    p.add_argument("--every", type=number(1, 1e9, integer=True), default=1,
                    help="feed every N-th scan (N >= 1; odometry spans the skipped ones)")
     p.add_argument("--save-trajectory", default=None,
                    help="write the estimate as TUM (t x y z qx qy qz qw), for evo_ape")
@@ -187,7 +211,10 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
-    args = parser().parse_args(argv)
+    try:
+        args = parser().parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a bad argument (2, one line printed)
+        return int(exc.code or 0)
     for a in ("log", "relations"):
         if not Path(getattr(args, a)).is_file():
             print(f"eeslam-slam-bench: {getattr(args, a)}: file not found", file=sys.stderr)

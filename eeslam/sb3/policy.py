@@ -42,7 +42,8 @@ def infer_algo(path: Path) -> str:
 
 
 def load_model(path: str | Path, algo: str = "auto") -> Any:
-    """Load an SB3 model (on the CPU) from ``path``; ``algo="auto"`` reads it from the zip."""
+    """Load an SB3 model (on the CPU) from ``path``; ``algo="auto"`` reads it from the zip.
+    Nothing in the file is unpickled by SB3 (:mod:`eeslam.sb3.safe_load`)."""
     p = Path(path)
     if not p.is_file():
         raise EeslamInputError(p, "agent.path", "no such SB3 model file")
@@ -51,8 +52,16 @@ def load_model(path: str | Path, algo: str = "auto") -> Any:
         raise EeslamInputError(p, "agent.algo", f"must be auto or one of {', '.join(ALGOS)}")
     import stable_baselines3 as sb3
 
+    from eeslam.sb3.safe_load import safe_custom_objects
+
     cls = getattr(sb3, name.upper())
-    return cls.load(str(p), device="cpu")
+    # every pickled entry given by us (allow-listed or constant): SB3 unpickles nothing
+    objects = safe_custom_objects(p)
+    try:
+        return cls.load(str(p), device="cpu", custom_objects=objects)
+    except Exception as exc:  # noqa: BLE001 - SB3 raises many types for a bad zip
+        why = " ".join(f"{type(exc).__name__}: {exc}".split())[:200]
+        raise EeslamInputError(p, "model", f"cannot load ({why})") from None
 
 
 class Sb3Policy:

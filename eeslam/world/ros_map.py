@@ -23,6 +23,7 @@ import yaml
 from eeslam.errors import EeslamInputError
 from eeslam.geometry import grid_to_ros_image_rows
 from eeslam.types import FREE, OCCUPIED, UNKNOWN, GridSpec, OccupancyGrid
+from eeslam.world import yaml12
 from eeslam.world.fields import as_float, as_floats, as_int, require_key, require_mapping
 from eeslam.world.pgm import encode_pgm, read_pgm
 
@@ -48,9 +49,10 @@ def load_yaml(path: str | Path) -> Any:
     """Parse a YAML file, turning every failure into an input error on ``file``."""
     path = Path(path)
     try:
-        return yaml.safe_load(path.read_text(encoding="utf-8"))
+        return yaml12.safe_load(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, yaml.YAMLError, ValueError, RecursionError) as exc:
-        raise EeslamInputError(path, "file", f"cannot read YAML: {exc}") from None
+        raise EeslamInputError(path, "file", "cannot read YAML: " + " ".join(str(exc).split())
+                               ) from None
 
 
 def _image_path(value: Any, yaml_path: Path) -> Path:
