@@ -136,6 +136,11 @@ AGENT_RULES: tuple[Rule, ...] = (
     _count("agent.obs.n_scan", 1, 100_000), _count("agent.obs.map_crop_cells", 1, 4096),
     _pos("agent.obs.map_crop_resolution_m", 100.0),
     _prob("agent.obs.unknown_value", closed=True),
+    Rule("agent.obs.too_close", "str", choices=("open", "blocked")),
+    _count("agent.obs.global_cells", 0, 1024),
+    Rule("agent.obs.phase_threshold", "float", 0.0, 1.0, open_low=True),
+    _nonneg("agent.localiser.prior_cost_m2", 1.0),
+    _prob("agent.train.worlds.fixed_share", closed=True),
     _count("agent.train.ddpg.batch_size", 1, 10**7), _count("agent.train.d3qn.batch_size", 1,
                                                              10**7),
     _prob("agent.train.ddpg.gamma", closed=True), _prob("agent.train.d3qn.gamma", closed=True),
@@ -149,6 +154,7 @@ REWARD_RULES: tuple[Rule, ...] = (
     _prob("reward.tau"), _prob("reward.rho"), _nonneg("reward.dis_min_m", 100.0),
     _count("reward.exclude_recent_steps", 0, 10**9), _pos("reward.w_max_rad_s", 100.0),
     _count("reward.tolerance_beams", 0, 100_000), _pos("reward.eta", BIG),
+    Rule("reward.too_close", "str", choices=("open", "blocked")),
 )
 
 GROUP_RULES: tuple[Rule, ...] = ENV_RULES + SIM_RULES + SLAM_RULES + AGENT_RULES + REWARD_RULES

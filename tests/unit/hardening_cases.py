@@ -483,8 +483,8 @@ def temp_names(tmp: Path) -> tuple[int, str]:
 # ----------------------------------------------------------------------------- the table
 R, T = "eeslam-run", "eeslam-train"
 SB = "eeslam-slam-bench"
-DDPG_PT = "results/checkpoints/ddpg_bee/policy.pt"
-D3QN_PT = "results/checkpoints/d3qn_dopt/policy.pt"
+DDPG_PT = "eeslam/checkpoints/ddpg_bee/policy.pt"
+D3QN_PT = "eeslam/checkpoints/d3qn_dopt/policy.pt"
 NAN, INF = float("nan"), float("inf")
 
 
