@@ -66,6 +66,7 @@ agent:
     progress: false
     resume: true
     ship_dir: results/checkpoints/d3qn_dopt
+    collector: inline
     device: auto
     validation:
     - _target_: eeslam.world.load.file_world
