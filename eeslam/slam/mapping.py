@@ -1,7 +1,8 @@
 """Log-odds occupancy grid mapping (Thrun, Burgard & Fox, *Probabilistic Robotics*, Table 9.1).
 
-A scan is inserted from a known sensor pose: every beam is traced through the grid with an
-exact cell walk (Amanatides-Woo); the cell holding the end point gets ``logit(p_hit)``, every cell
+A scan is inserted from a known sensor pose with the one map-update kernel of every SLAM grid
+(:mod:`eeslam.slam.grid_update`): every beam is traced through the grid with an exact cell walk
+(Amanatides-Woo); the cell holding the end point gets ``logit(p_hit)``, every cell
 the beam crosses before it gets ``logit(p_miss)``; values are clamped to
 ``[logodds_min, logodds_max]``. As in Cartographer's ``ProbabilityGridRangeDataInserter2D``, a
 cell is updated **at most once per scan** and hits win over misses (hits are inserted first).
@@ -22,19 +23,15 @@ copy per beam would dominate the cost); everything else is pure.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 from numba import njit
 
+from eeslam.slam.grid_update import log_odds_update, logit, scan_cells
+from eeslam.slam.scan_points import transform_points
 from eeslam.types import GridSpec, Pose2D, Scan
-
-
-def logit(p: float) -> float:
-    """``log(p / (1 - p))``."""
-    return math.log(p / (1.0 - p))
 
 
 @dataclass(frozen=True)
@@ -82,101 +79,49 @@ class LogOddsConfig:
                 np.zeros(spec.shape, dtype=np.int32))
 
 
-@njit(cache=True, inline="always")
-def _apply(logodds, ros, stamp, scan_id, mask, i, delta, lmin, lmax, locc, lfree):  # type: ignore[no-untyped-def]
-    """Update flat cell ``i`` once per scan; return the change in known masked cells."""
-    if stamp[i] == scan_id:
-        return 0
-    stamp[i] = scan_id
-    new = min(max(logodds[i] + delta, lmin), lmax)
-    logodds[i] = new
-    old_known = ros[i] != -1
-    v = 100 if new > locc else (0 if new < lfree else -1)
-    ros[i] = v
-    return mask[i] * ((v != -1) - old_known)
-
-
-@njit(cache=True, inline="always")
-def _exit_t(p, d, n):  # type: ignore[no-untyped-def]
-    """Ray parameter where coordinate ``p + t d`` leaves ``[0, n)`` (inf if it never does)."""
-    if d > 0.0:
-        return (n - p) / d
-    if d < 0.0:
-        return -p / d
-    return np.inf
-
-
 @njit(cache=True)
-def _insert_scan(logodds2, ros2, stamp2, scan_id, mask2, gx0, gy0, yaw, ranges_cells, angles,  # type: ignore[no-untyped-def]
-                 no_return_cells, l_hit, l_miss, lmin, lmax, locc, lfree):
-    ny, nx = logodds2.shape
+def _apply_cells(logodds2, ros2, mask2, cells, n_hit, l_hit, l_miss, lmin, lmax, locc,  # type: ignore[no-untyped-def]
+                 lfree):
+    """The one update rule on ``cells`` (hits first), keeping ``ros`` in step; returns the
+    change in known cells inside the mask."""
+    logodds = logodds2.ravel()
+    ros = ros2.ravel()
+    mask = mask2.ravel()
     l_hit = np.float32(l_hit)  # stay in float32 arithmetic on the float32 map
     l_miss = np.float32(l_miss)
     lmin = np.float32(lmin)
     lmax = np.float32(lmax)
     locc = np.float32(locc)
     lfree = np.float32(lfree)
-    logodds = logodds2.ravel()
-    ros = ros2.ravel()
-    stamp = stamp2.ravel()
-    mask = mask2.ravel()
-    n = ranges_cells.shape[0]
-    cs = np.empty(n)
-    sn = np.empty(n)
     known = 0
-    for b in range(n):  # hits first: they win over misses of the same scan
-        a = yaw + angles[b]
-        cs[b] = math.cos(a)
-        sn[b] = math.sin(a)
-        r = ranges_cells[b]
-        if not math.isfinite(r):
-            continue
-        hx = gx0 + r * cs[b]
-        hy = gy0 + r * sn[b]
-        if 0.0 <= hx < nx and 0.0 <= hy < ny:
-            known += _apply(logodds, ros, stamp, scan_id, mask, int(hy) * nx + int(hx), l_hit,
-                            lmin, lmax, locc, lfree)
-    if not (0.0 <= gx0 < nx and 0.0 <= gy0 < ny):
-        return known
-    ix0 = int(gx0)
-    iy0 = int(gy0)
-    for b in range(n):
-        length = ranges_cells[b]
-        if not math.isfinite(length):
-            if no_return_cells <= 0.0:
-                continue
-            length = no_return_cells
-        dx = cs[b]
-        dy = sn[b]
-        # stay in the grid (margin: the walk's accumulated crossings must not step outside)
-        length = min(length, _exit_t(gx0, dx, nx) - 1e-6, _exit_t(gy0, dy, ny) - 1e-6)
-        sx = 1 if dx > 0.0 else -1
-        sy = nx if dy > 0.0 else -nx
-        tdx = abs(1.0 / dx) if dx != 0.0 else np.inf
-        tdy = abs(1.0 / dy) if dy != 0.0 else np.inf
-        tx = ((ix0 + 1.0 - gx0) / dx if dx > 0.0 else (ix0 - gx0) / dx) if dx != 0.0 else np.inf
-        ty = ((iy0 + 1.0 - gy0) / dy if dy > 0.0 else (iy0 - gy0) / dy) if dy != 0.0 else np.inf
-        i = iy0 * nx + ix0
-        t = 0.0
-        while t < length:
-            if stamp[i] != scan_id:  # _apply, written out: this loop is the hot path
-                stamp[i] = scan_id
-                new = min(max(logodds[i] + l_miss, lmin), lmax)
-                logodds[i] = new
-                old_known = ros[i] != -1
-                v = 100 if new > locc else (0 if new < lfree else -1)
-                ros[i] = v
-                if mask[i]:
-                    known += (1 if v != -1 else 0) - (1 if old_known else 0)
-            if tx < ty:
-                t = tx
-                tx += tdx
-                i += sx
-            else:
-                t = ty
-                ty += tdy
-                i += sy
+    for j in range(cells.shape[0]):
+        i = cells[j]
+        new = log_odds_update(logodds[i], l_hit if j < n_hit else l_miss, lmin, lmax)
+        logodds[i] = new
+        v = 100 if new > locc else (0 if new < lfree else -1)
+        if mask[i]:
+            known += (1 if v != -1 else 0) - (1 if ros[i] != -1 else 0)
+        ros[i] = v
     return known
+
+
+def scan_rays(spec: GridSpec, pose: Pose2D, scan: Scan, no_return_m: float
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sensor cell position ``(2,)``, ray ends ``(n, 2)`` and hit flags ``(n,)`` in fractional
+    cells ``(row, col)`` of ``spec``: finite beams end at their return (a hit), no-return beams
+    at ``no_return_m`` (free space only; dropped when ``no_return_m <= 0``)."""
+    res = spec.resolution_m
+    r = np.asarray(scan.ranges_m, dtype=np.float64)
+    hit = np.isfinite(r)
+    keep = hit | (no_return_m > 0.0)
+    length = np.where(hit, r, no_return_m)[keep]
+    a = scan.angles_rad[keep]
+    # sensor-frame points, then the pose: the same arithmetic as the SLAM backends' rays
+    ends = transform_points(pose.as_array(), np.stack([length * np.cos(a), length * np.sin(a)],
+                                                      axis=1))
+    origin = np.array([spec.origin_y_m, spec.origin_x_m])
+    return ((np.array([pose.y_m, pose.x_m]) - origin) / res, (ends[:, ::-1] - origin) / res,
+            hit[keep])
 
 
 def insert_scan_inplace(
@@ -213,15 +158,12 @@ def insert_scan_inplace(
     int
         Change in the number of known (free or occupied) cells inside ``count_mask``.
     """
-    res = spec.resolution_m
-    ranges_cells = np.asarray(scan.ranges_m, dtype=np.float64) / res
     no_return_m = (cfg.no_return_range_m if cfg.no_return_range_m is not None
                    else scan.range_max_m) if cfg.insert_no_return else 0.0
-    return int(_insert_scan(
-        logodds, ros, stamp, int(scan_id), count_mask,
-        (pose.x_m - spec.origin_x_m) / res, (pose.y_m - spec.origin_y_m) / res, pose.yaw_rad,
-        ranges_cells, scan.angles_rad, no_return_m / res,
-        cfg.l_hit, cfg.l_miss, cfg.logodds_min, cfg.logodds_max, cfg.l_occupied, cfg.l_free))
+    origin_rc, ends, is_hit = scan_rays(spec, pose, scan, float(no_return_m))
+    cells, n_hit = scan_cells(origin_rc, ends, is_hit, stamp, int(scan_id))
+    return int(_apply_cells(logodds, ros, count_mask, cells, n_hit, cfg.l_hit, cfg.l_miss,
+                            cfg.logodds_min, cfg.logodds_max, cfg.l_occupied, cfg.l_free))
 
 
 @njit(cache=True)

@@ -11,21 +11,16 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
 import numpy as np
 
-from eeslam.slam.cell_walk import walk_cells
+from eeslam.slam.grid_update import logit, scan_cells, update_dense
 
 
-def logit(p: float) -> float:
-    """``log(p / (1 - p))``."""
-    return math.log(p / (1.0 - p))
-
-
-@nb.njit(cache=True)
-def insert_rays(lo, stamp, known, sid, origin_rc, end_rc, is_hit, l_hit, l_miss, l_min,
-                l_max):  # pragma: no cover
-    """Insert one scan into a log-odds grid, each cell updated at most once.
+def insert_rays(lo: np.ndarray, stamp: np.ndarray, known: np.ndarray, sid: int,
+                origin_rc: np.ndarray, end_rc: np.ndarray, is_hit: np.ndarray, l_hit: float,
+                l_miss: float, l_min: float, l_max: float) -> None:
+    """Insert one scan into a log-odds grid with the one map-update kernel
+    (:mod:`eeslam.slam.grid_update`): each cell updated at most once, hits win.
 
     Parameters
     ----------
@@ -37,30 +32,9 @@ def insert_rays(lo, stamp, known, sid, origin_rc, end_rc, is_hit, l_hit, l_miss,
         ``(n, 2)`` ray end points in fractional cells; ``is_hit`` marks real returns (the end
         cell gets a hit); other rays only clear space.
     """
-    ny, nx = lo.shape
-    for i in range(end_rc.shape[0]):
-        if not is_hit[i]:
-            continue
-        r = int(math.floor(end_rc[i, 0]))
-        c = int(math.floor(end_rc[i, 1]))
-        if r < 0 or c < 0 or r >= ny or c >= nx or stamp[r, c] == sid:
-            continue
-        stamp[r, c] = sid
-        known[r, c] = True
-        v = lo[r, c] + l_hit
-        lo[r, c] = v if v < l_max else l_max
-    cells = np.empty((8192, 2), dtype=np.int64)
-    for i in range(end_rc.shape[0]):  # misses: every cell before the end cell, at most once
-        m = walk_cells(origin_rc[0], origin_rc[1], end_rc[i, 0], end_rc[i, 1], cells)
-        for j in range(m - 1):
-            r = cells[j, 0]
-            c = cells[j, 1]
-            if r < 0 or c < 0 or r >= ny or c >= nx or stamp[r, c] == sid:
-                continue
-            stamp[r, c] = sid
-            known[r, c] = True
-            v = lo[r, c] + l_miss
-            lo[r, c] = v if v > l_min else l_min
+    cells, n_hit = scan_cells(origin_rc, end_rc, is_hit, stamp, sid)
+    update_dense(lo, cells, n_hit, l_hit, l_miss, l_min, l_max)
+    np.put(known, cells, True)
 
 
 class ProbabilityGrid:
@@ -111,7 +85,7 @@ class ProbabilityGrid:
         if end_xy.shape[0] == 0:
             return
         self._grow_to(np.vstack([end_xy, sensor_xy[None]]), 4.0 * self.resolution_m)
-        insert_rays(self.log_odds, self.stamp, self.known, np.int32(self.n_inserted),
+        insert_rays(self.log_odds, self.stamp, self.known, self.n_inserted,
                     self.to_cells(sensor_xy), self.to_cells(end_xy), is_hit.astype(np.bool_),
                     self.l_hit, self.l_miss, self.l_min, self.l_max)
         self.n_inserted += 1

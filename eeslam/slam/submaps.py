@@ -15,6 +15,7 @@ from collections.abc import Callable
 import numba as nb
 import numpy as np
 
+from eeslam.slam.grid_update import logit
 from eeslam.slam.probability_grid import ProbabilityGrid
 from eeslam.slam.scan_matching import precompute_pyramid
 from eeslam.types import GridSpec
@@ -108,8 +109,8 @@ def to_ros(log_odds: np.ndarray, known: np.ndarray, occupied_threshold: float,
     """ROS int8 grid: 100 where ``p > occupied_threshold``, 0 where ``p < free_threshold``,
     -1 elsewhere (unknown or undecided), as map_server's trinary mode. Compared in log-odds
     (monotonic in ``p``), so no ``exp`` over the grid."""
-    l_occ = math.log(occupied_threshold / (1.0 - occupied_threshold))
-    l_free = math.log(free_threshold / (1.0 - free_threshold))
+    l_occ = logit(occupied_threshold)
+    l_free = logit(free_threshold)
     out = np.full(log_odds.shape, -1, dtype=np.int8)
     out[known & (log_odds > l_occ)] = 100
     out[known & (log_odds < l_free)] = 0

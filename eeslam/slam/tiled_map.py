@@ -15,7 +15,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from eeslam.slam.cell_walk import walk_cells
+from eeslam.slam.grid_update import log_odds_update, scan_cells
 
 UNKNOWN = np.int16(-32768)
 LOGODDS_SCALE = 1000.0
@@ -36,60 +36,49 @@ def get_cell(table, pool, r, c):  # pragma: no cover - numba
 
 
 @nb.njit(cache=True)
-def insert_scan(table, pool, refcount, free_stack, free_n, stamp, sid, tstamp, origin_rc,
-                end_rc, is_hit, l_hit, l_miss, l_min, l_max, ny, nx):  # pragma: no cover
-    """Ray-cast one scan into one particle's map (copy-on-write). Every cell changes at most
-    once (``stamp``/``sid``). Returns the number of tiles used, or ``-needed`` when the pool's
-    free list is too short (nothing is written then; grow the pool and call again)."""
+def apply_cells(table, pool, refcount, free_stack, free_n, tstamp, sid, cells, n_hit, nx,
+                l_hit, l_miss, l_min, l_max):  # pragma: no cover
+    """Apply one scan's cells (:func:`eeslam.slam.grid_update.scan_cells`: flat indices, the
+    first ``n_hit`` hits) to one particle's map with the one update rule, copying a tile on
+    its first write when it is shared or new (copy-on-write). Returns the number of tiles
+    copied, or ``-needed`` when the pool's free list is too short (nothing is written then;
+    grow the pool and call again)."""
     T = pool.shape[1]
-    cells = np.empty((8192, 2), dtype=np.int64)
-    # phase 1: tiles that need a fresh or private copy
-    need = 0
-    for i in range(end_rc.shape[0]):
-        m = walk_cells(origin_rc[0], origin_rc[1], end_rc[i, 0], end_rc[i, 1], cells)
-        for k in range(m):
-            r, c = cells[k, 0], cells[k, 1]
-            if r < 0 or c < 0 or r >= ny or c >= nx:
-                continue
-            tr, tc = r // T, c // T
-            if tstamp[tr, tc] == sid:
-                continue
-            tstamp[tr, tc] = sid
-            t = table[tr, tc]
-            if t < 0 or refcount[t] > 1:
-                need += 1
+    need = 0  # phase 1: tiles that need a fresh or private copy
+    for j in range(cells.shape[0]):
+        r = cells[j] // nx
+        c = cells[j] - r * nx
+        tr, tc = r // T, c // T
+        if tstamp[tr, tc] == sid:
+            continue
+        tstamp[tr, tc] = sid
+        t = table[tr, tc]
+        if t < 0 or refcount[t] > 1:
+            need += 1
     if need > free_n[0]:
         return -need
     used = 0
-    for i in range(end_rc.shape[0]):
-        m = walk_cells(origin_rc[0], origin_rc[1], end_rc[i, 0], end_rc[i, 1], cells)
-        for k in range(m):
-            r, c = cells[k, 0], cells[k, 1]
-            if r < 0 or c < 0 or r >= ny or c >= nx or stamp[r, c] == sid:
-                continue
-            hit = is_hit[i] and k == m - 1
-            if not hit and k == m - 1:
-                continue
-            stamp[r, c] = sid
-            tr, tc = r // T, c // T
-            t = table[tr, tc]
-            if t < 0 or refcount[t] > 1:
-                free_n[0] -= 1
-                nt = free_stack[free_n[0]]
-                if t < 0:
-                    pool[nt] = -32768
-                else:
-                    pool[nt] = pool[t]
-                    refcount[t] -= 1
-                refcount[nt] = 1
-                table[tr, tc] = nt
-                t = nt
-                used += 1
-            v = pool[t, r - tr * T, c - tc * T]
-            base = 0 if v == -32768 else v
-            nv = base + (l_hit if hit else l_miss)
-            nv = min(max(nv, l_min), l_max)
-            pool[t, r - tr * T, c - tc * T] = nv
+    for j in range(cells.shape[0]):
+        r = cells[j] // nx
+        c = cells[j] - r * nx
+        tr, tc = r // T, c // T
+        t = table[tr, tc]
+        if t < 0 or refcount[t] > 1:
+            free_n[0] -= 1
+            nt = free_stack[free_n[0]]
+            if t < 0:
+                pool[nt] = -32768
+            else:
+                pool[nt] = pool[t]
+                refcount[t] -= 1
+            refcount[nt] = 1
+            table[tr, tc] = nt
+            t = nt
+            used += 1
+        v = pool[t, r - tr * T, c - tc * T]
+        base = 0 if v == -32768 else v
+        pool[t, r - tr * T, c - tc * T] = log_odds_update(
+            base, l_hit if j < n_hit else l_miss, l_min, l_max)
     return used
 
 
@@ -122,12 +111,15 @@ class TiledMaps:
 
     def insert(self, k: int, origin_rc: np.ndarray, end_rc: np.ndarray, is_hit: np.ndarray,
                l_hit: int, l_miss: int, l_min: int, l_max: int) -> None:
-        """Insert rays into particle ``k``'s map (fractional cell coordinates)."""
+        """Insert rays into particle ``k``'s map (fractional cell coordinates ``(row, col)``)
+        with the one map-update kernel (:mod:`eeslam.slam.grid_update`)."""
+        self.sid += 1
+        cells, n_hit = scan_cells(origin_rc, end_rc, is_hit, self.stamp, self.sid)
         while True:
-            self.sid += 1
-            got = insert_scan(self.tables[k], self.pool, self.refcount, self.free_stack,
-                              self.free_n, self.stamp, self.sid, self.tstamp, origin_rc, end_rc,
-                              is_hit, l_hit, l_miss, l_min, l_max, self.ny, self.nx)
+            self.sid += 1  # a fresh id for the tile stamps of this attempt
+            got = apply_cells(self.tables[k], self.pool, self.refcount, self.free_stack,
+                              self.free_n, self.tstamp, self.sid, cells, n_hit, self.nx,
+                              l_hit, l_miss, l_min, l_max)
             if got >= 0:
                 return
             self._grow(-got)
