@@ -39,8 +39,9 @@ import numpy as np
 from eeslam.geometry import se2_between, se2_compose, se2_inverse, wrap_angle
 from eeslam.slam.base import SlamInput
 from eeslam.slam.constraint_builder import FixedRatioSampler, match_full_submap, match_local
-from eeslam.slam.graph_options import GraphSlamOptions, options_from_mapping, options_to_dict
+from eeslam.slam.graph_options import GraphSlamOptions
 from eeslam.slam.local_slam import LocalSlam
+from eeslam.slam.options import merge_sections
 from eeslam.slam.pose_graph import PoseGraph, make_noise
 from eeslam.slam.scan_points import scan_to_points, transform_points, voxel_filter
 from eeslam.slam.submaps import Submap, SubmapRenderer
@@ -59,12 +60,8 @@ class GraphSlam:
     name = "graph"
 
     def __init__(self, options: GraphSlamOptions | None = None, **sections: Any) -> None:
-        if options is not None and sections:  # keyword sections override key by key
-            nested = options_to_dict(options)
-            for sec, body in sections.items():
-                nested[sec] = {**nested.get(sec, {}), **dict(body)}
-            options = options_from_mapping(nested)
-        self.opts = options if options is not None else options_from_mapping(sections)
+        # keyword sections override ``options`` key by key
+        self.opts = merge_sections(GraphSlamOptions, options, sections)
         o = self.opts
         self.res = o.submaps.resolution_m
         self.local_sigmas = np.asarray(o.solver.local_sigmas, dtype=np.float64)

@@ -10,13 +10,11 @@ any unknown key. Units are in the names; angles in degrees where the name says s
 
 from __future__ import annotations
 
-import dataclasses
-import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields
-from typing import Any, TypeVar
+from dataclasses import dataclass, field
+from typing import Any
 
-from eeslam.errors import EeslamInputError
+from eeslam.slam.options import nested_from_mapping, nested_to_dict, nested_with_overrides
 
 
 @dataclass(frozen=True)
@@ -177,70 +175,22 @@ class GraphSlamOptions:
     output: OutputOptions = field(default_factory=OutputOptions)
 
 
-T = TypeVar("T")
-
-
-def _section(cls: type[T], data: Mapping[str, Any], where: str) -> T:
-    names = {f.name: f for f in fields(cls)}  # type: ignore[arg-type]
-    kw: dict[str, Any] = {}
-    for k, v in data.items():
-        if k not in names:
-            raise EeslamInputError(None, f"{where}.{k}", f"unknown option (known: {sorted(names)})")
-        default = getattr(cls(), k)
-        if isinstance(default, tuple):
-            v = tuple(float(x) for x in v)
-            if len(v) != len(default):
-                raise EeslamInputError(None, f"{where}.{k}", f"expected {len(default)} values")
-        elif isinstance(default, bool):
-            v = bool(v)
-        elif isinstance(default, int):
-            v = int(v)
-        elif isinstance(default, float):
-            v = float(v)
-            if not math.isfinite(v) and k != "after_n_seconds":
-                raise EeslamInputError(None, f"{where}.{k}", f"must be finite, got {v}")
-        kw[k] = v
-    return cls(**kw)
-
-
 def options_from_mapping(data: Mapping[str, Any] | None, where: str = "slam"
                          ) -> GraphSlamOptions:
     """Nested mapping (section → key → value) to :class:`GraphSlamOptions`; missing keys take
-    the records' defaults, unknown ones raise :class:`EeslamInputError` naming the field."""
-    top = {f.name: f for f in fields(GraphSlamOptions)}
-    kw: dict[str, Any] = {}
-    for sec, body in (data or {}).items():
-        if sec not in top:
-            raise EeslamInputError(None, f"{where}.{sec}",
-                                   f"unknown section (known: {sorted(top)})")
-        cls = type(getattr(GraphSlamOptions(), sec))
-        if isinstance(body, cls):
-            kw[sec] = body
-        elif isinstance(body, Mapping):
-            kw[sec] = _section(cls, body, f"{where}.{sec}")
-        else:
-            raise EeslamInputError(None, f"{where}.{sec}", "expected a mapping of options")
-    return GraphSlamOptions(**kw)
+    the records' defaults, unknown ones raise :class:`~eeslam.errors.EeslamInputError`
+    naming the field."""
+    return nested_from_mapping(GraphSlamOptions, data, where)
 
 
 def options_to_dict(opts: GraphSlamOptions) -> dict[str, dict[str, Any]]:
     """The nested plain-dict form (tuples as lists), as the YAML holds it."""
-    out: dict[str, dict[str, Any]] = {}
-    for f in fields(opts):
-        sec = dataclasses.asdict(getattr(opts, f.name))
-        out[f.name] = {k: list(v) if isinstance(v, tuple) else v for k, v in sec.items()}
-    return out
+    return nested_to_dict(opts)
 
 
 def with_overrides(opts: GraphSlamOptions, dotted: Mapping[str, Any]) -> GraphSlamOptions:
     """A copy with ``{"section.key": value}`` overrides applied (validated as the YAML)."""
-    nested = options_to_dict(opts)
-    for key, v in dotted.items():
-        sec, _, name = key.partition(".")
-        if not name:
-            raise EeslamInputError(None, key, "expected SECTION.KEY")
-        nested.setdefault(sec, {})[name] = v
-    return options_from_mapping(nested)
+    return nested_with_overrides(opts, dotted)
 
 
 __all__ = [

@@ -19,13 +19,16 @@ cached :meth:`RbpfSlam.occupancy`) do not change.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from eeslam.geometry import se2_compose, wrap_angle
 from eeslam.slam.base import SlamInput
-from eeslam.slam.probability_grid import logit
+from eeslam.slam.grid_update import logit
+from eeslam.slam.options import merge_sections
 from eeslam.slam.rbpf_kernels import gaussian_proposal, hill_climb, score_and_likelihood
+from eeslam.slam.rbpf_options import RbpfOptions
 from eeslam.slam.scan_points import scan_to_points, transform_points, voxel_filter
 from eeslam.slam.tiled_map import LOGODDS_SCALE, UNKNOWN, TiledMaps
 from eeslam.types import GridSpec, OccupancyGrid, Pose2D
@@ -39,64 +42,41 @@ def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.nda
 
 
 class RbpfSlam:
-    """GMapping-style RBPF; constructor arguments are the config values of
-    ``conf/slam/rbpf.yaml``."""
+    """GMapping-style RBPF. Configured by one :class:`RbpfOptions` (or its nested sections as
+    keyword mappings, as ``conf/slam/rbpf.yaml`` holds them; keyword sections override
+    ``options`` key by key)."""
 
     name = "rbpf"
 
-    def __init__(
-        self,
-        n_particles: int = 30,
-        max_range_m: float = 30.0,
-        missing_ray_length_m: float = 5.0,
-        voxel_filter_m: float = 0.1,
-        hit_probability: float = 0.7,
-        miss_probability: float = 0.4,
-        min_probability: float = 0.12,
-        max_probability: float = 0.97,
-        tile_cells: int = 32,
-        odom_alphas: tuple[float, float, float, float] = (0.1, 0.2, 0.1, 0.2),
-        kernel_cells: int = 1,
-        sigma_score_m: float = 0.05,
-        sigma_likelihood_m: float = 0.075,
-        obs_sigma_gain: float = 3.0,
-        match_step_m: float = 0.05,
-        match_step_deg: float = 3.0,
-        match_step_per_m: float = 0.0,
-        match_step_deg_per_m: float = 0.0,
-        match_refinements: int = 5,
-        min_match_score_fraction: float = 0.3,
-        resample_threshold: float = 0.5,
-        linear_update_m: float = 1.0,
-        angular_update_deg: float = 11.46,
-        temporal_update_s: float = -1.0,
-        occupied_threshold: float = 0.65,
-        free_threshold: float = 0.35,
-    ) -> None:
-        self.n = int(n_particles)
-        self.max_range_m = float(max_range_m)
-        self.missing_ray_m = float(missing_ray_length_m)
-        self.voxel_m = float(voxel_filter_m)
-        s = LOGODDS_SCALE
-        self.l_params = (int(round(logit(hit_probability) * s)),
-                         int(round(logit(miss_probability) * s)),
-                         int(round(logit(min_probability) * s)),
-                         int(round(logit(max_probability) * s)))
-        self.tile = int(tile_cells)
-        self.alphas = np.asarray(list(odom_alphas), dtype=np.float64)
-        self.kernel = int(kernel_cells)
-        self.sig = (float(sigma_score_m), float(sigma_likelihood_m))
+    def __init__(self, options: RbpfOptions | None = None, **sections: Any) -> None:
+        self.opts = o = merge_sections(RbpfOptions, options, sections)
+        self.n = o.particles.n_particles
+        self.max_range_m = o.range.max_range_m
+        self.missing_ray_m = o.range.missing_ray_length_m
+        self.voxel_m = o.range.voxel_filter_m
+        s, mp = LOGODDS_SCALE, o.map
+        self.l_params = (int(round(logit(mp.hit_probability) * s)),
+                         int(round(logit(mp.miss_probability) * s)),
+                         int(round(logit(mp.min_probability) * s)),
+                         int(round(logit(mp.max_probability) * s)))
+        self.tile = mp.tile_cells
+        self.alphas = np.asarray(o.motion_model.odom_alphas, dtype=np.float64)
+        lk = o.likelihood
+        self.kernel = lk.kernel_cells
+        self.sig = (lk.sigma_score_m, lk.sigma_likelihood_m)
         # log-weight increments are divided by obsSigmaGain (GMapping's normalize() also divides
         # by N; see docs/ASSUMPTIONS.md)
-        self.temperature = float(obs_sigma_gain)
-        self.step = (float(match_step_m), math.radians(match_step_deg), int(match_refinements))
+        self.temperature = lk.obs_sigma_gain
+        sm = o.scan_matcher
+        self.step = (sm.step_m, math.radians(sm.step_deg), sm.refinements)
         # initial hill-climbing steps grow with the odometry travel (sparse scans; 0: fixed)
-        self.step_growth = (float(match_step_per_m), math.radians(match_step_deg_per_m))
-        self.min_score_frac = float(min_match_score_fraction)
-        self.resample_threshold = float(resample_threshold)
-        self.update_thresholds = (float(linear_update_m), math.radians(angular_update_deg))
-        self.temporal_update_s = float(temporal_update_s)  # < 0: no time-based updates
-        self.thresholds = (float(occupied_threshold), float(free_threshold))
+        self.step_growth = (sm.step_per_m, math.radians(sm.step_deg_per_m))
+        self.min_score_frac = sm.min_score_fraction
+        self.resample_threshold = o.particles.resample_threshold
+        up = o.update
+        self.update_thresholds = (up.linear_update_m, math.radians(up.angular_update_deg))
+        self.temporal_update_s = up.temporal_update_s  # < 0: no time-based updates
+        self.thresholds = (mp.occupied_threshold, mp.free_threshold)
         self.n_resamples = 0
         self.poses = np.zeros((self.n, 3))
         self.log_w = np.zeros(self.n)

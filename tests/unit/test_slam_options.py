@@ -4,7 +4,6 @@ windows, time-weighted priors)."""
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
@@ -26,6 +25,7 @@ from eeslam.slam.graph_options import (
 )
 from eeslam.slam.local_slam import prior_weights, search_window
 from eeslam.slam.rbpf import RbpfSlam
+from eeslam.slam.rbpf_options import RbpfOptions, rbpf_options_from_mapping, rbpf_options_to_dict
 
 CONF = REPO_ROOT / "eeslam" / "conf"
 
@@ -44,14 +44,14 @@ def test_graph_yaml_equals_the_options_defaults() -> None:
     assert data == options_to_dict(GraphSlamOptions())
 
 
-def test_rbpf_yaml_equals_the_constructor_defaults() -> None:
+def test_rbpf_yaml_equals_the_options_defaults() -> None:
     data = _yaml("rbpf")
-    sig = inspect.signature(RbpfSlam.__init__).parameters
-    defaults = {k: p.default for k, p in sig.items() if k != "self"}
-    assert set(data) == set(defaults)
-    for k, v in data.items():
-        d = defaults[k]
-        assert (list(d) if isinstance(d, tuple) else d) == pytest.approx(v), k
+    assert rbpf_options_from_mapping(data) == RbpfOptions()
+    assert data == rbpf_options_to_dict(RbpfOptions())
+    assert RbpfSlam().opts == RbpfOptions()
+    assert RbpfSlam(particles={"n_particles": 4}).n == 4
+    with pytest.raises(EeslamInputError, match=r"slam\.particles\.n_particle\b"):
+        RbpfSlam(particles={"n_particle": 4})
 
 
 def test_the_factory_builds_the_default_backend() -> None:

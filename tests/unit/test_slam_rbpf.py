@@ -39,7 +39,7 @@ def test_rbpf_tracks_better_than_odometry() -> None:
     rng = np.random.default_rng(5)
     world, truth, deltas, scans = make_sequence(rng, yaw_bias_rad=0.006, step_m=0.15,
                                                 laps=0.6)
-    slam = RbpfSlam(n_particles=8)
+    slam = RbpfSlam(particles={"n_particles": 8})
     assert isinstance(slam, SlamBackend)
     slam.reset(world.spec, Pose2D.from_array(truth[0]), np.random.default_rng(1))
     for d, s in zip(deltas, scans):

@@ -68,7 +68,8 @@ def test_graph_motion_filter_tracks_every_scan_but_inserts_few() -> None:
 def test_rbpf_update_thresholds_skip_scans_and_cache_the_map() -> None:
     rng = np.random.default_rng(5)
     world, truth, deltas, scans = make_sequence(rng, yaw_bias_rad=0.002, step_m=0.05, laps=0.4)
-    slam = RbpfSlam(n_particles=6, linear_update_m=0.25, angular_update_deg=20.0)
+    slam = RbpfSlam(particles={"n_particles": 6},
+                    update={"linear_update_m": 0.25, "angular_update_deg": 20.0})
     slam.reset(world.spec, Pose2D.from_array(truth[0]), np.random.default_rng(1))
     versions = []
     for d, s in zip(deltas, scans):
@@ -93,8 +94,8 @@ def test_rbpf_update_thresholds_skip_scans_and_cache_the_map() -> None:
 def test_rbpf_temporal_update_processes_when_standing_still() -> None:
     rng = np.random.default_rng(5)
     world, truth, _, scans = make_sequence(rng, step_m=0.05, laps=0.1)
-    slam = RbpfSlam(n_particles=4, linear_update_m=1.0, angular_update_deg=30.0,
-                    temporal_update_s=0.25)
+    slam = RbpfSlam(particles={"n_particles": 4}, update={
+        "linear_update_m": 1.0, "angular_update_deg": 30.0, "temporal_update_s": 0.25})
     slam.reset(world.spec, Pose2D.from_array(truth[0]), np.random.default_rng(1))
     for i in range(10):  # robot still, scans 0.1 s apart: every 3rd is processed (> 0.25 s)
         slam.update(SlamInput(Pose2D(0.0, 0.0, 0.0), scans[0], 0.1 * i))

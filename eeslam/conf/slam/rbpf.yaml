@@ -1,33 +1,42 @@
 # GMapping-style Rao-Blackwellized particle filter (Grisetti et al., T-RO 2007); see
-# eeslam/slam/rbpf.py and docs/ASSUMPTIONS.md. Values only; instantiated by eeslam.factory.
+# eeslam/slam/rbpf.py and docs/ASSUMPTIONS.md. One section per component, each the frozen record
+# of eeslam/slam/rbpf_options.py (the single source of defaults: tests/unit/test_slam_options.py
+# asserts this file equals them). Values only; instantiated by eeslam.factory.
 _target_: eeslam.slam.rbpf.RbpfSlam
-n_particles: 30
-max_range_m: 30.0
-missing_ray_length_m: 5.0
-voxel_filter_m: 0.1           # points used for matching and weighting
-hit_probability: 0.7
-miss_probability: 0.4
-min_probability: 0.12
-max_probability: 0.97
-tile_cells: 32                # copy-on-write map tile side (cells)
-odom_alphas: [0.1, 0.2, 0.1, 0.2]   # GMapping srr, srt, str, stt
-kernel_cells: 1               # likelihood search kernel half-width
-sigma_score_m: 0.05
-sigma_likelihood_m: 0.075
-obs_sigma_gain: 3.0           # log-weight increments divided by this (GMapping's obsSigmaGain)
-match_step_m: 0.05
-match_step_deg: 3.0
-match_step_per_m: 0.0         # >0: initial steps grow to this x odometry travel (then halved to the above)
-match_step_deg_per_m: 0.0
-match_refinements: 5
-min_match_score_fraction: 0.3 # scan match accepted when score > this x points
-resample_threshold: 0.5       # resample when N_eff < this x N
+range:
+  max_range_m: 30.0
+  missing_ray_length_m: 5.0
+  voxel_filter_m: 0.1           # points used for matching and weighting
+map:
+  hit_probability: 0.7
+  miss_probability: 0.4
+  min_probability: 0.12
+  max_probability: 0.97
+  tile_cells: 32                # copy-on-write map tile side (cells)
+  occupied_threshold: 0.65
+  free_threshold: 0.35
+motion_model:
+  odom_alphas: [0.1, 0.2, 0.1, 0.2]   # GMapping srr, srt, str, stt
+likelihood:
+  kernel_cells: 1               # likelihood search kernel half-width
+  sigma_score_m: 0.05
+  sigma_likelihood_m: 0.075
+  obs_sigma_gain: 3.0           # log-weight increments divided by this (GMapping's obsSigmaGain)
+scan_matcher:
+  step_m: 0.05
+  step_deg: 3.0
+  step_per_m: 0.0               # >0: initial steps grow to this x odometry travel (then halved to the above)
+  step_deg_per_m: 0.0
+  refinements: 5
+  min_score_fraction: 0.3       # scan match accepted when score > this x points
+particles:
+  n_particles: 30
+  resample_threshold: 0.5       # resample when N_eff < this x N
 # GMapping processes a scan only after linearUpdate m or angularUpdate rad of odometry, or
 # temporalUpdate s (< 0: off); between them particles follow the odometry and maps do not change.
 # turtlebot3_slam gmapping_params.yaml: 1.0 m, 0.2 rad (11.46 deg), 0.5 s, 100 particles; we keep
 # GMapping's 30 particles and no temporal update (cost; docs/ASSUMPTIONS.md).
-linear_update_m: 1.0
-angular_update_deg: 11.46
-temporal_update_s: -1.0    # GMapping default (off); turtlebot3_slam: 0.5
-occupied_threshold: 0.65
-free_threshold: 0.35
+update:
+  linear_update_m: 1.0
+  angular_update_deg: 11.46
+  temporal_update_s: -1.0       # GMapping default (off); turtlebot3_slam: 0.5
