@@ -111,7 +111,8 @@ def _walk_misses(r0, c0, r1, c1, ny, nx, stamp, sid, cells, m):  # type: ignore[
 
 
 @nb.njit(cache=True)
-def _scan_cells(origin_rc, end_rc, is_hit, ny, nx, stamp, sid):  # type: ignore[no-untyped-def]  # pragma: no cover
+def scan_cells_nb(origin_rc, end_rc, is_hit, ny, nx, stamp, sid):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """:func:`scan_cells` for numba callers (no argument checks)."""
     n = end_rc.shape[0]
     r0 = origin_rc[0]
     c0 = origin_rc[1]
@@ -167,7 +168,7 @@ def scan_cells(origin_rc: np.ndarray, end_rc: np.ndarray, is_hit: np.ndarray, st
     if not stamp.flags.c_contiguous or stamp.dtype != np.int32:
         raise ValueError("scan_cells: stamp must be a C-contiguous int32 array")
     ny, nx = stamp.shape
-    cells, n_hit = _scan_cells(np.asarray(origin_rc, dtype=np.float64),
+    cells, n_hit = scan_cells_nb(np.asarray(origin_rc, dtype=np.float64),
                                np.asarray(end_rc, dtype=np.float64).reshape(-1, 2),
                                np.asarray(is_hit, dtype=np.bool_), ny, nx, stamp, np.int32(sid))
     return cells, int(n_hit)

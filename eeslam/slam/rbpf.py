@@ -27,9 +27,9 @@ from eeslam.geometry import se2_compose, wrap_angle
 from eeslam.slam.base import SlamInput
 from eeslam.slam.grid_update import logit
 from eeslam.slam.options import merge_sections
-from eeslam.slam.rbpf_kernels import gaussian_proposal, hill_climb, score_and_likelihood
+from eeslam.slam.rbpf_kernels import propagate_particles
 from eeslam.slam.rbpf_options import RbpfOptions
-from eeslam.slam.scan_points import scan_to_points, transform_points, voxel_filter
+from eeslam.slam.scan_points import scan_to_points, voxel_filter
 from eeslam.slam.tiled_map import LOGODDS_SCALE, UNKNOWN, TiledMaps
 from eeslam.types import GridSpec, OccupancyGrid, Pose2D
 
@@ -115,9 +115,10 @@ class RbpfSlam:
     def _insert_all(self, hits: np.ndarray, misses: np.ndarray, only: int | None = None) -> None:
         rays = np.vstack([hits, misses])
         is_hit = np.r_[np.ones(len(hits), bool), np.zeros(len(misses), bool)]
-        for k in range(self.n) if only is None else [only]:
-            ends = self._cells(transform_points(self.poses[k], rays))
-            self.maps.insert(k, self._cells(self.poses[k, :2]), ends, is_hit, *self.l_params)
+        s = self.spec
+        poses = self.poses if only is None else self.poses[only:only + 1]
+        self.maps.insert_all(poses, rays, is_hit, (s.origin_x_m, s.origin_y_m), s.resolution_m,
+                             *self.l_params, first=0 if only is None else only)
 
     def _kernel_args(self) -> tuple[float, float, float, int, float, int, float, float]:
         s = self.spec
@@ -125,31 +126,23 @@ class RbpfSlam:
                 0, self.sig[0], self.sig[1])
 
     # ---- the filter -----------------------------------------------------------------------
-    def _propagate(self, k: int, delta: np.ndarray, var: np.ndarray, pts: np.ndarray) -> float:
-        """Move particle ``k``; return its log-weight increment."""
-        pred = se2_compose(self.poses[k], delta)
-        tab = self.maps.tables[k]
-        kargs = self._kernel_args()
+    def _propagate_all(self, delta: np.ndarray, var: np.ndarray, pts: np.ndarray) -> np.ndarray:
+        """Move every particle (:func:`propagate_particles`); their log-weight increments,
+        divided by the temperature (``obsSigmaGain``)."""
         lin, ang, nref = self.step
         d = self.travel_m
         grow = max(1.0, self.step_growth[0] * d / lin, self.step_growth[1] * d / ang)
         if grow > 1.0:  # start coarser, end at the same finest step
             extra = math.ceil(math.log2(grow))
             lin, ang, nref = lin * 2**extra, ang * 2**extra, nref + extra
-        mode, sc = hill_climb(  # type: ignore[call-arg]
-            tab, self.maps.pool, pred, pts, *kargs, lin, ang, nref)
-        if sc > self.min_score_frac * pts.shape[0]:
-            mean, cov, log_eta = gaussian_proposal(  # type: ignore[call-arg]
-                tab, self.maps.pool, mode, pred, var, pts, *kargs, self.spec.resolution_m,
-                math.radians(0.5))
-            cov = cov + np.diag([1e-8, 1e-8, 1e-10])
-            new = self.rng.multivariate_normal(mean, cov)
-            self.poses[k] = [new[0], new[1], float(wrap_angle(new[2]))]
-            return log_eta / self.temperature
-        noise = self.rng.normal(0.0, np.sqrt(var))
-        self.poses[k] = se2_compose(self.poses[k], delta + noise)
-        _, lik = score_and_likelihood(tab, self.maps.pool, self.poses[k], pts, *kargs)
-        return lik / self.temperature
+        z_prop = self.rng.standard_normal((self.n, 3))
+        z_motion = self.rng.standard_normal((self.n, 3))
+        inc = propagate_particles(  # type: ignore[call-arg]
+            self.maps.tables, self.maps.pool, self.poses, np.asarray(delta, dtype=np.float64),
+            var, np.ascontiguousarray(pts, dtype=np.float64), *self._kernel_args(), lin, ang,
+            nref, self.min_score_frac * pts.shape[0], self.spec.resolution_m, math.radians(0.5),
+            z_prop, z_motion)
+        return np.asarray(inc) / self.temperature
 
     def _resample_if_needed(self) -> None:
         w = np.exp(self.log_w - self.log_w.max())
@@ -186,8 +179,7 @@ class RbpfSlam:
         self.travel_m = float(self.moved[0])  # odometry travel since the last processed scan
         self.moved[:] = 0.0
         var = self._motion_var(delta)
-        for k in range(self.n):
-            self.log_w[k] += self._propagate(k, delta, var, pts)
+        self.log_w += self._propagate_all(delta, var, pts)
         self._resample_if_needed()
         self._insert_all(hits, misses)
         self._processed(inp.t_s)

@@ -15,40 +15,71 @@ import math
 import numba as nb
 import numpy as np
 
-from eeslam.slam.tiled_map import get_cell
+from eeslam.slam.tiled_map import get_cell, tile_shift
 
 
 @nb.njit(cache=True)
-def score_and_likelihood(table, pool, pose, pts, ox, oy, res, kernel, free_back_m,
-                         occ_lo, sigma_score_m, sigma_lik_m):  # pragma: no cover
-    """``(score, log_likelihood)`` of robot-frame points ``pts`` (n, 2) at ``pose`` (3,)."""
+def free_back_points(pts, free_back_m):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """The points ``free_back_m`` closer to the sensor along each beam (n, 2), where the free
+    cell in front of an occupied one is looked for (a zero-range point stays at 0)."""
+    back = np.zeros_like(pts)
+    for i in range(pts.shape[0]):
+        rng = math.hypot(pts[i, 0], pts[i, 1])
+        if rng >= 1e-6:
+            f = 1.0 - free_back_m / rng
+            back[i, 0] = pts[i, 0] * f
+            back[i, 1] = pts[i, 1] * f
+    return back
+
+
+@nb.njit(cache=True)
+def score_and_likelihood(table, pool, pose, pts, back, ox, oy, res, kernel, occ_lo,
+                         sigma_score_m, sigma_lik_m):  # pragma: no cover
+    """``(score, log_likelihood)`` of robot-frame points ``pts`` (n, 2) at ``pose`` (3,);
+    ``back`` = :func:`free_back_points` of ``pts``."""
+    shift = tile_shift(pool.shape[1])
+    mask = (1 << shift) - 1
     c = math.cos(pose[2])
     s = math.sin(pose[2])
+    inv_res = 1.0 / res
+    inv_s2 = 1.0 / sigma_score_m**2
+    inv_l2 = 1.0 / sigma_lik_m**2
     score = 0.0
     lik = 0.0
-    null = ((kernel + 1) * res) ** 2 / sigma_lik_m**2
+    null = ((kernel + 1) * res) ** 2 * inv_l2
     for i in range(pts.shape[0]):
         px, py = pts[i, 0], pts[i, 1]
-        rng = math.hypot(px, py)
-        if rng < 1e-6:
+        if px == 0.0 and py == 0.0:
             continue
-        bx = px * (1.0 - free_back_m / rng)
-        by = py * (1.0 - free_back_m / rng)
+        bx, by = back[i, 0], back[i, 1]
         hx = pose[0] + c * px - s * py
         hy = pose[1] + s * px + c * py
         fx = pose[0] + c * bx - s * by
         fy = pose[1] + s * bx + c * by
-        hr = int(math.floor((hy - oy) / res))
-        hc = int(math.floor((hx - ox) / res))
-        fr = int(math.floor((fy - oy) / res))
-        fc = int(math.floor((fx - ox) / res))
+        hr = int(math.floor((hy - oy) * inv_res))
+        hc = int(math.floor((hx - ox) * inv_res))
+        fr = int(math.floor((fy - oy) * inv_res))
+        fc = int(math.floor((fx - ox) * inv_res))
         best = 1e18
+        # the kernel inside one tile (most points): one table lookup, then direct reads
+        tr = (hr - kernel) >> shift
+        tc = (hc - kernel) >> shift
+        one_tile = (hr - kernel >= 0 and hc - kernel >= 0 and tr == (hr + kernel) >> shift
+                    and tc == (hc + kernel) >> shift and tr < table.shape[0]
+                    and tc < table.shape[1])
+        t = table[tr, tc] if one_tile else -1
+        if one_tile and t < 0:
+            lik -= null  # a never-touched tile: nothing occupied near this point
+            continue
         for dr in range(-kernel, kernel + 1):
             for dc in range(-kernel, kernel + 1):
-                v = get_cell(table, pool, hr + dr, hc + dc)
+                if one_tile:
+                    v = pool[t, (hr + dr) & mask, (hc + dc) & mask]
+                else:
+                    v = get_cell(table, pool, shift, hr + dr, hc + dc)
                 if v == -32768 or v < occ_lo:
                     continue
-                w = get_cell(table, pool, fr + dr, fc + dc)
+                w = get_cell(table, pool, shift, fr + dr, fc + dc)
                 if w == -32768 or w >= 0:
                     continue
                 cx = ox + (hc + dc + 0.5) * res
@@ -57,21 +88,21 @@ def score_and_likelihood(table, pool, pose, pts, ox, oy, res, kernel, free_back_
                 if d2 < best:
                     best = d2
         if best < 1e17:
-            score += math.exp(-best / sigma_score_m**2)
-            lik -= best / sigma_lik_m**2
+            score += math.exp(-best * inv_s2)
+            lik -= best * inv_l2
         else:
             lik -= null
     return score, lik
 
 
 @nb.njit(cache=True)
-def hill_climb(table, pool, start, pts, ox, oy, res, kernel, free_back_m, occ_lo, sig_s,
+def hill_climb(table, pool, start, pts, back, ox, oy, res, kernel, occ_lo, sig_s,
                sig_l, step_lin_m, step_ang_rad, n_refinements):  # pragma: no cover
     """GMapping's ``optimize``: greedy moves of ``±step`` in x, y, θ; halve the steps when no
     move improves the score, ``n_refinements`` times. Returns ``(pose, score)``."""
     x = start.copy()
-    best, _ = score_and_likelihood(table, pool, x, pts, ox, oy, res, kernel, free_back_m,
-                                   occ_lo, sig_s, sig_l)
+    best, _ = score_and_likelihood(table, pool, x, pts, back, ox, oy, res, kernel, occ_lo,
+                                   sig_s, sig_l)
     lin = step_lin_m
     ang = step_ang_rad
     ref = 0
@@ -92,7 +123,7 @@ def hill_climb(table, pool, start, pts, ox, oy, res, kernel, free_back_m, occ_lo
                 y[2] += ang
             else:
                 y[2] -= ang
-            sc, _ = score_and_likelihood(table, pool, y, pts, ox, oy, res, kernel, free_back_m,
+            sc, _ = score_and_likelihood(table, pool, y, pts, back, ox, oy, res, kernel,
                                          occ_lo, sig_s, sig_l)
             if sc > best:
                 best = sc
@@ -108,8 +139,8 @@ def hill_climb(table, pool, start, pts, ox, oy, res, kernel, free_back_m, occ_lo
 
 
 @nb.njit(cache=True)
-def gaussian_proposal(table, pool, mode, pred, motion_var, pts, ox, oy, res, kernel,
-                      free_back_m, occ_lo, sig_s, sig_l, d_lin, d_ang):  # pragma: no cover
+def gaussian_proposal(table, pool, mode, pred, motion_var, pts, back, ox, oy, res, kernel,
+                      occ_lo, sig_s, sig_l, d_lin, d_ang):  # pragma: no cover
     """Grisetti et al. (2007) Eqs. (18)-(21): sample ``K = 27`` poses ``mode ± d`` in x, y, θ,
     weight each by ``p(z | x) p(x | x', u)`` and return ``(mean (3,), cov (3, 3), log η)``,
     ``η = Σ_k p(z | x_k) p(x_k | x', u)``."""
@@ -124,8 +155,8 @@ def gaussian_proposal(table, pool, mode, pred, motion_var, pts, ox, oy, res, ker
                 x[0] += a * d_lin
                 x[1] += b * d_lin
                 x[2] += e * d_ang
-                _, lik = score_and_likelihood(table, pool, x, pts, ox, oy, res, kernel,
-                                              free_back_m, occ_lo, sig_s, sig_l)
+                _, lik = score_and_likelihood(table, pool, x, pts, back, ox, oy, res, kernel,
+                                              occ_lo, sig_s, sig_l)
                 dth = (x[2] - pred[2] + math.pi) % (2 * math.pi) - math.pi
                 lp = -0.5 * ((x[0] - pred[0]) ** 2 / motion_var[0]
                              + (x[1] - pred[1]) ** 2 / motion_var[1] + dth**2 / motion_var[2])
@@ -144,3 +175,72 @@ def gaussian_proposal(table, pool, mode, pred, motion_var, pts, ox, oy, res, ker
         d = xs[k] - mean
         cov += w[k] * np.outer(d, d)
     return mean, cov, m + math.log(eta)
+
+
+@nb.njit(cache=True)
+def _compose(a, b):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """SE(2) ``a ⊕ b`` of two (3,) poses, yaw wrapped to [-π, π)."""
+    c = math.cos(a[2])
+    s = math.sin(a[2])
+    out = np.empty(3)
+    out[0] = a[0] + c * b[0] - s * b[1]
+    out[1] = a[1] + s * b[0] + c * b[1]
+    out[2] = (a[2] + b[2] + math.pi) % (2.0 * math.pi) - math.pi
+    return out
+
+
+@nb.njit(cache=True)
+def _cholesky3(a):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Lower Cholesky factor of a symmetric positive semi-definite 3×3 matrix (a pivot that
+    rounding makes negative is taken as 0: that direction gets no spread)."""
+    low = np.zeros((3, 3))
+    for i in range(3):
+        for j in range(i + 1):
+            acc = a[i, j]
+            for k in range(j):
+                acc -= low[i, k] * low[j, k]
+            if i == j:
+                low[i, i] = math.sqrt(acc) if acc > 0.0 else 0.0
+            elif low[j, j] > 0.0:
+                low[i, j] = acc / low[j, j]
+    return low
+
+
+@nb.njit(cache=True)
+def propagate_particles(tables, pool, poses, delta, motion_var, pts, ox, oy, res, kernel,
+                        free_back_m, occ_lo, sig_s, sig_l, step_lin_m, step_ang_rad,
+                        n_refinements, min_score, d_lin, d_ang, z_proposal,
+                        z_motion):  # pragma: no cover
+    """One filter step of every particle ``k`` (in place on ``poses``), as Grisetti et al.
+    (2007) §IV: hill-climb from the odometry prediction to the likelihood's mode; if its score
+    exceeds ``min_score``, draw from the Gaussian proposal around the mode (Eqs. 18-21) with
+    the standard normals ``z_proposal[k]`` and return the log-weight increment ``log η``;
+    otherwise draw from the motion model (σ = ``sqrt(motion_var)``, normals ``z_motion[k]``)
+    and return the scan log-likelihood. Returns the increments ``(n,)``."""
+    n = poses.shape[0]
+    out = np.empty(n)
+    jitter = np.array([1e-8, 1e-8, 1e-10])
+    back = free_back_points(pts, free_back_m)
+    for k in range(n):
+        pred = _compose(poses[k], delta)
+        mode, sc = hill_climb(tables[k], pool, pred, pts, back, ox, oy, res, kernel, occ_lo,
+                              sig_s, sig_l, step_lin_m, step_ang_rad, n_refinements)
+        if sc > min_score:
+            mean, cov, log_eta = gaussian_proposal(tables[k], pool, mode, pred, motion_var, pts,
+                                                   back, ox, oy, res, kernel, occ_lo, sig_s,
+                                                   sig_l, d_lin, d_ang)
+            for i in range(3):
+                cov[i, i] += jitter[i]
+            low = _cholesky3(cov)
+            new = mean + low @ z_proposal[k]
+            poses[k, 0] = new[0]
+            poses[k, 1] = new[1]
+            poses[k, 2] = (new[2] + math.pi) % (2.0 * math.pi) - math.pi
+            out[k] = log_eta
+        else:
+            noisy = delta + np.sqrt(motion_var) * z_motion[k]
+            poses[k] = _compose(poses[k], noisy)
+            _, lik = score_and_likelihood(tables[k], pool, poses[k], pts, back, ox, oy, res,
+                                          kernel, occ_lo, sig_s, sig_l)
+            out[k] = lik
+    return out

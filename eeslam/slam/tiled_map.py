@@ -12,27 +12,41 @@ Log-odds are stored as ``int16`` in units of ``1 / LOGODDS_SCALE``.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
-from eeslam.slam.grid_update import log_odds_update, scan_cells
+from eeslam.slam.grid_update import log_odds_update, scan_cells, scan_cells_nb
 
 UNKNOWN = np.int16(-32768)
 LOGODDS_SCALE = 1000.0
 
 
 @nb.njit(cache=True)
-def get_cell(table, pool, r, c):  # pragma: no cover - numba
-    """Log-odds (int) of cell ``(r, c)``, or ``UNKNOWN``; out of the grid is unknown."""
-    T = pool.shape[1]
-    tr = r // T
-    tc = c // T
-    if r < 0 or c < 0 or tr >= table.shape[0] or tc >= table.shape[1]:
+def tile_shift(tile):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    """``log2(tile)`` for a power-of-two tile side (cell -> tile by a shift, not a division)."""
+    shift = 0
+    while (1 << shift) < tile:
+        shift += 1
+    return shift
+
+
+@nb.njit(cache=True, inline="always")
+def get_cell(table, pool, shift, r, c):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Log-odds (int) of cell ``(r, c)``, or ``UNKNOWN``; out of the grid is unknown.
+    ``shift = log2(tile)`` (:func:`tile_shift`): this lookup is the particle filter's hot path."""
+    if r < 0 or c < 0:
+        return -32768
+    tr = r >> shift
+    tc = c >> shift
+    if tr >= table.shape[0] or tc >= table.shape[1]:
         return -32768
     t = table[tr, tc]
     if t < 0:
         return -32768
-    return pool[t, r - tr * T, c - tc * T]
+    m = (1 << shift) - 1
+    return pool[t, r & m, c & m]
 
 
 @nb.njit(cache=True)
@@ -82,10 +96,41 @@ def apply_cells(table, pool, refcount, free_stack, free_n, tstamp, sid, cells, n
     return used
 
 
+@nb.njit(cache=True)
+def insert_particles(tables, pool, refcount, free_stack, free_n, stamp, tstamp, sid, poses, rays,
+                     is_hit, ox, oy, res, k0, l_hit, l_miss, l_min, l_max):  # pragma: no cover
+    """Insert robot-frame ``rays`` (m, 2) at each particle's pose ``poses[k]`` (map frame),
+    particles ``k0, k0 + 1, ...``: the one map-update kernel, then :func:`apply_cells`.
+    Returns ``(k, needed, sid)``: ``k = n`` when done, else the particle whose tiles did not
+    fit (``needed`` free tiles; grow the pool and call again from ``k``)."""
+    ny, nx = stamp.shape
+    m = rays.shape[0]
+    end_rc = np.empty((m, 2))
+    origin_rc = np.empty(2)
+    for k in range(k0, poses.shape[0]):
+        c = math.cos(poses[k, 2])
+        s = math.sin(poses[k, 2])
+        origin_rc[0] = (poses[k, 1] - oy) / res
+        origin_rc[1] = (poses[k, 0] - ox) / res
+        for i in range(m):
+            end_rc[i, 0] = (poses[k, 1] + s * rays[i, 0] + c * rays[i, 1] - oy) / res
+            end_rc[i, 1] = (poses[k, 0] + c * rays[i, 0] - s * rays[i, 1] - ox) / res
+        sid += 1
+        cells, n_hit = scan_cells_nb(origin_rc, end_rc, is_hit, ny, nx, stamp, sid)
+        sid += 1
+        got = apply_cells(tables[k], pool, refcount, free_stack, free_n, tstamp, sid, cells,
+                          n_hit, nx, l_hit, l_miss, l_min, l_max)
+        if got < 0:
+            return k, -got, sid
+    return poses.shape[0], 0, sid
+
+
 class TiledMaps:
     """The pool, free list and per-particle tables of ``n`` particle maps on one grid."""
 
     def __init__(self, n: int, ny: int, nx: int, tile: int = 32, capacity: int = 256) -> None:
+        if tile < 1 or tile & (tile - 1):
+            raise ValueError(f"tile side must be a power of two, got {tile}")
         self.ny, self.nx, self.tile = int(ny), int(nx), int(tile)
         self.tables = np.full((n, -(-ny // tile), -(-nx // tile)), -1, dtype=np.int32)
         self.pool = np.full((capacity, tile, tile), UNKNOWN, dtype=np.int16)
@@ -123,6 +168,25 @@ class TiledMaps:
             if got >= 0:
                 return
             self._grow(-got)
+
+    def insert_all(self, poses: np.ndarray, rays: np.ndarray, is_hit: np.ndarray,
+                   origin_xy: tuple[float, float], resolution_m: float, l_hit: int, l_miss: int,
+                   l_min: int, l_max: int, first: int = 0) -> None:
+        """Insert robot-frame ``rays`` (m, 2) into the maps of particles ``first, first + 1,
+        ...`` at their poses ``poses`` (n, 3) (map frame; the grid's cell ``(0, 0)`` at
+        ``origin_xy``)."""
+        k = 0
+        rays = np.ascontiguousarray(rays, dtype=np.float64)
+        hit = np.asarray(is_hit, dtype=np.bool_)
+        while k < poses.shape[0]:
+            k, need, self.sid = insert_particles(
+                self.tables[first:first + poses.shape[0]], self.pool, self.refcount,
+                self.free_stack, self.free_n, self.stamp, self.tstamp, np.int64(self.sid),
+                poses, rays, hit, float(origin_xy[0]), float(origin_xy[1]),
+                float(resolution_m), k, l_hit, l_miss, l_min, l_max)
+            self.sid = int(self.sid)
+            if need:
+                self._grow(need)
 
     def share_from(self, src: int) -> None:
         """Make every particle's map the (shared) map of particle ``src``."""
