@@ -62,7 +62,8 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
 
     out = score(run)
     for k in ("n_loop_closures", "n_loop_searches", "n_loop_skipped", "n_global_searches",
-              "n_global_closures", "n_diverged", "n_resamples"):
+              "n_global_closures", "n_diverged", "n_resamples", "n_seed_searches",
+              "n_match_failures"):
         if hasattr(slam, k):
             out[k] = int(getattr(slam, k))
     odo = score(odometry_run(lg, max_scans, every))

@@ -103,7 +103,8 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
                            "relations": str(args.relations)}
     out.update(_scores(runlog, rel, args))
     out["skipped_lines"] = int(lg.skipped_lines + rel.skipped_lines)
-    for k in ("n_loop_closures", "n_loop_searches", "n_resamples", "n_diverged"):
+    for k in ("n_loop_closures", "n_loop_searches", "n_resamples", "n_diverged",
+              "n_match_failures"):
         if hasattr(backend, k):
             out[k] = int(getattr(backend, k))
     ref = {f"odometry_{k}": v for k, v in _scores(odo, rel, args).items()

@@ -23,11 +23,11 @@ from typing import Any
 
 import numpy as np
 
-from eeslam.geometry import se2_compose, wrap_angle
+from eeslam.geometry import se2_between, se2_compose, wrap_angle
 from eeslam.slam.base import SlamInput
 from eeslam.slam.grid_update import logit
 from eeslam.slam.options import merge_sections
-from eeslam.slam.rbpf_kernels import propagate_particles
+from eeslam.slam.rbpf_kernels import free_back_points, lattice_search, propagate_particles
 from eeslam.slam.rbpf_options import RbpfOptions
 from eeslam.slam.scan_points import scan_to_points, voxel_filter
 from eeslam.slam.tiled_map import LOGODDS_SCALE, UNKNOWN, TiledMaps
@@ -94,6 +94,9 @@ class RbpfSlam:
         self.moved = np.zeros(2)
         self.travel_m = 0.0
         self.n_resamples = 0
+        self.n_seed_searches = 0
+        self.n_match_failures = 0  # particle steps whose scan match fell below the minimum
+        self.turn_rad = 0.0
         self.n_processed = 0
         self.last_update_t_s = 0.0
         self.map_version = 0
@@ -126,6 +129,39 @@ class RbpfSlam:
                 0, self.sig[0], self.sig[1])
 
     # ---- the filter -----------------------------------------------------------------------
+    def search_window(self) -> tuple[float, float]:
+        """Linear (m) and angular (rad) half-windows of the seeding search for the odometry
+        motion since the last processed scan (travel ``travel_m``, rotation ``turn_rad``)."""
+        o = self.opts.search_window
+        d, dth = self.travel_m, self.turn_rad
+        lin = min(o.linear_window_m + o.linear_window_per_m * d, o.max_linear_window_m)
+        ang_deg = (o.angular_window_deg + math.degrees(o.angular_window_per_rad * dth)
+                   + o.angular_window_deg_per_m * d)
+        return lin, math.radians(min(ang_deg, o.max_angular_window_deg))
+
+    def _seed_correction(self, delta: np.ndarray, pts: np.ndarray, var: np.ndarray
+                         ) -> np.ndarray:
+        """``delta ⊕ c``: ``c`` the correction of the best particle's prediction found by the
+        lattice search (:class:`SearchWindowOptions`); ``delta`` itself when the search is off
+        or finds nothing better."""
+        lin_w, ang_w = self.search_window()
+        o = self.opts.search_window
+        if lin_w <= 0.0 and ang_w <= 0.0:
+            return delta
+        self.n_seed_searches += 1
+        k = self.best
+        pred = se2_compose(self.poses[k], delta)
+        kx = self._kernel_args()
+        pts = np.ascontiguousarray(pts, dtype=np.float64)
+        back = free_back_points(pts, kx[4])  # type: ignore[call-arg]
+        match, _ = lattice_search(  # type: ignore[call-arg]
+            self.maps.tables[k], self.maps.pool, pred, var, pts, back, kx[0], kx[1], kx[2],
+            kx[3], kx[5], kx[6], kx[7], lin_w, o.linear_step_m, ang_w,
+            math.radians(o.angular_step_deg))
+        if np.array_equal(match, pred):
+            return delta
+        return np.asarray(se2_compose(delta, se2_between(pred, match)), dtype=np.float64)
+
     def _propagate_all(self, delta: np.ndarray, var: np.ndarray, pts: np.ndarray) -> np.ndarray:
         """Move every particle (:func:`propagate_particles`); their log-weight increments,
         divided by the temperature (``obsSigmaGain``)."""
@@ -137,11 +173,12 @@ class RbpfSlam:
             lin, ang, nref = lin * 2**extra, ang * 2**extra, nref + extra
         z_prop = self.rng.standard_normal((self.n, 3))
         z_motion = self.rng.standard_normal((self.n, 3))
-        inc = propagate_particles(  # type: ignore[call-arg]
+        inc, n_failed = propagate_particles(  # type: ignore[call-arg]
             self.maps.tables, self.maps.pool, self.poses, np.asarray(delta, dtype=np.float64),
             var, np.ascontiguousarray(pts, dtype=np.float64), *self._kernel_args(), lin, ang,
             nref, self.min_score_frac * pts.shape[0], self.spec.resolution_m, math.radians(0.5),
             z_prop, z_motion)
+        self.n_match_failures += int(n_failed)
         return np.asarray(inc) / self.temperature
 
     def _resample_if_needed(self) -> None:
@@ -177,8 +214,10 @@ class RbpfSlam:
             self._record(inp.t_s)
             return
         self.travel_m = float(self.moved[0])  # odometry travel since the last processed scan
+        self.turn_rad = float(self.moved[1])
         self.moved[:] = 0.0
         var = self._motion_var(delta)
+        delta = self._seed_correction(delta, pts, var)
         self.log_w += self._propagate_all(delta, var, pts)
         self._resample_if_needed()
         self._insert_all(hits, misses)

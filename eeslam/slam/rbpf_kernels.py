@@ -216,9 +216,11 @@ def propagate_particles(tables, pool, poses, delta, motion_var, pts, ox, oy, res
     exceeds ``min_score``, draw from the Gaussian proposal around the mode (Eqs. 18-21) with
     the standard normals ``z_proposal[k]`` and return the log-weight increment ``log η``;
     otherwise draw from the motion model (σ = ``sqrt(motion_var)``, normals ``z_motion[k]``)
-    and return the scan log-likelihood. Returns the increments ``(n,)``."""
+    and return the scan log-likelihood. Returns the increments ``(n,)`` and how many particles
+    fell back to the motion model."""
     n = poses.shape[0]
     out = np.empty(n)
+    n_failed = 0
     jitter = np.array([1e-8, 1e-8, 1e-10])
     back = free_back_points(pts, free_back_m)
     for k in range(n):
@@ -243,4 +245,42 @@ def propagate_particles(tables, pool, poses, delta, motion_var, pts, ox, oy, res
             _, lik = score_and_likelihood(tables[k], pool, poses[k], pts, back, ox, oy, res,
                                           kernel, occ_lo, sig_s, sig_l)
             out[k] = lik
-    return out
+            n_failed += 1
+    return out, n_failed
+
+
+@nb.njit(cache=True)
+def lattice_search(table, pool, center, motion_var, pts, back, ox, oy, res, kernel, occ_lo,
+                   sig_s, sig_l, lin_window_m, lin_step_m, ang_window_rad,
+                   ang_step_rad):  # pragma: no cover
+    """Exhaustive correlative search for the mode of the proposal target ``p(z | x)
+    p(x | x', u)`` (Grisetti et al. 2007, Eq. 9) on the lattice ``center + (i·lin_step,
+    j·lin_step, k·ang_step)`` within ``±lin_window`` / ``±ang_window``: the scan
+    log-likelihood plus the motion model's log-density (Gaussian, variances ``motion_var``,
+    around the odometry prediction ``center``), so that where the scan does not constrain the
+    pose (a corridor's axis) the odometry decides. Returns ``(pose (3,), objective)``."""
+    nl = int(lin_window_m / lin_step_m + 1e-9) if lin_step_m > 0.0 else 0
+    na = int(ang_window_rad / ang_step_rad + 1e-9) if ang_step_rad > 0.0 else 0
+    best = center.copy()
+    _, best_obj = score_and_likelihood(table, pool, center, pts, back, ox, oy, res, kernel,
+                                       occ_lo, sig_s, sig_l)
+    y = center.copy()
+    for ia in range(-na, na + 1):
+        y[2] = center[2] + ia * ang_step_rad
+        lp_a = -0.5 * (ia * ang_step_rad) ** 2 / motion_var[2]
+        for ix in range(-nl, nl + 1):
+            y[0] = center[0] + ix * lin_step_m
+            for iy in range(-nl, nl + 1):
+                if ia == 0 and ix == 0 and iy == 0:
+                    continue
+                y[1] = center[1] + iy * lin_step_m
+                lp = lp_a - 0.5 * lin_step_m**2 * (ix * ix / motion_var[0]
+                                                   + iy * iy / motion_var[1])
+                if lp <= best_obj:  # the log-likelihood is <= 0: this node cannot win
+                    continue
+                _, lik = score_and_likelihood(table, pool, y, pts, back, ox, oy, res, kernel,
+                                              occ_lo, sig_s, sig_l)
+                if lik + lp > best_obj:
+                    best_obj = lik + lp
+                    best[:] = y
+    return best, best_obj

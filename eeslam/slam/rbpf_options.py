@@ -69,7 +69,30 @@ class ScanMatcherOptions:
     step_per_m: float = 0.0
     step_deg_per_m: float = 0.0
     refinements: int = 5
-    min_score_fraction: float = 0.3
+    min_score_fraction: float = 0.1  #: see docs/ASSUMPTIONS.md (issue #19): 0.3 rejects
+    #: correct matches of scans that overlap the map only partly (sparse logs)
+
+
+@dataclass(frozen=True)
+class SearchWindowOptions:
+    """A correlative search that seeds the scan matcher (ours; GMapping has none): before hill
+    climbing, the best particle's map is searched on a lattice (``linear_step_m``,
+    ``angular_step_deg``) over a window scaled to the odometry motion since the last processed
+    scan, as graph's real-time matcher (``linear = base + linear_window_per_m · d``, ``angular =
+    base + angular_window_per_rad · |Δθ| + angular_window_deg_per_m · d``, each clipped to its
+    maximum); every particle's motion is then the odometry composed with the correction found.
+    Hill climbing alone is local: on sparse scans the odometry error leaves its basin.
+    Every window term 0: off. Defaults: graph's ``real_time_csm`` values."""
+
+    linear_window_m: float = 0.15  #: at rest
+    linear_window_per_m: float = 0.2  #: added per metre of odometry travel
+    angular_window_deg: float = 10.0  #: at rest
+    angular_window_per_rad: float = 0.2  #: added per radian of odometry rotation
+    angular_window_deg_per_m: float = 5.0  #: added per metre of travel (heading drift)
+    max_linear_window_m: float = 0.6
+    max_angular_window_deg: float = 30.0
+    linear_step_m: float = 0.1
+    angular_step_deg: float = 2.0
 
 
 @dataclass(frozen=True)
@@ -99,6 +122,7 @@ class RbpfOptions:
     motion_model: MotionModelOptions = field(default_factory=MotionModelOptions)
     likelihood: LikelihoodOptions = field(default_factory=LikelihoodOptions)
     scan_matcher: ScanMatcherOptions = field(default_factory=ScanMatcherOptions)
+    search_window: SearchWindowOptions = field(default_factory=SearchWindowOptions)
     particles: ParticleOptions = field(default_factory=ParticleOptions)
     update: UpdateOptions = field(default_factory=UpdateOptions)
 

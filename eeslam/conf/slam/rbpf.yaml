@@ -28,7 +28,18 @@ scan_matcher:
   step_per_m: 0.0               # >0: initial steps grow to this x odometry travel (then halved to the above)
   step_deg_per_m: 0.0
   refinements: 5
-  min_score_fraction: 0.3       # scan match accepted when score > this x points
+  min_score_fraction: 0.1       # scan match accepted when score > this x points (0.3 rejects
+                                # partial-overlap matches of sparse scans; ASSUMPTIONS #19)
+search_window:                  # lattice search on the best particle's map seeding the matcher
+  linear_window_m: 0.15         # window = base + per-metre/per-radian part of the motion since
+  linear_window_per_m: 0.2      # the last processed scan (graph's real_time_csm values); all 0: off
+  angular_window_deg: 10.0
+  angular_window_per_rad: 0.2
+  angular_window_deg_per_m: 5.0
+  max_linear_window_m: 0.6
+  max_angular_window_deg: 30.0
+  linear_step_m: 0.1
+  angular_step_deg: 2.0
 particles:
   n_particles: 30
   resample_threshold: 0.5       # resample when N_eff < this x N
