@@ -23,14 +23,14 @@ copy per beam would dominate the cost); everything else is pure.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 from numba import njit
 
-from eeslam.slam.grid_update import log_odds_update, logit, scan_cells
-from eeslam.slam.scan_points import transform_points
+from eeslam.slam.grid_update import log_odds_update, logit, scan_cells_nb
 from eeslam.types import GridSpec, Pose2D, Scan
 
 
@@ -105,23 +105,36 @@ def _apply_cells(logodds2, ros2, mask2, cells, n_hit, l_hit, l_miss, lmin, lmax,
     return known
 
 
-def scan_rays(spec: GridSpec, pose: Pose2D, scan: Scan, no_return_m: float
-              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sensor cell position ``(2,)``, ray ends ``(n, 2)`` and hit flags ``(n,)`` in fractional
-    cells ``(row, col)`` of ``spec``: finite beams end at their return (a hit), no-return beams
-    at ``no_return_m`` (free space only; dropped when ``no_return_m <= 0``)."""
-    res = spec.resolution_m
-    r = np.asarray(scan.ranges_m, dtype=np.float64)
-    hit = np.isfinite(r)
-    keep = hit | (no_return_m > 0.0)
-    length = np.where(hit, r, no_return_m)[keep]
-    a = scan.angles_rad[keep]
-    # sensor-frame points, then the pose: the same arithmetic as the SLAM backends' rays
-    ends = transform_points(pose.as_array(), np.stack([length * np.cos(a), length * np.sin(a)],
-                                                      axis=1))
-    origin = np.array([spec.origin_y_m, spec.origin_x_m])
-    return ((np.array([pose.y_m, pose.x_m]) - origin) / res, (ends[:, ::-1] - origin) / res,
-            hit[keep])
+@njit(cache=True)
+def _insert_scan(logodds, ros, stamp, mask, scan_id, x0, y0, c, s, ranges, cos_a, sin_a,  # type: ignore[no-untyped-def]
+                 no_return_m, ox, oy, res, l_hit, l_miss, lmin, lmax, locc, lfree):
+    """Rays of one scan (finite beams: hits at their return; no-return beams: free space up to
+    ``no_return_m``, none when <= 0) in fractional cells, then the one map-update kernel and
+    :func:`_apply_cells`. The ray ends use the arithmetic of
+    :func:`eeslam.slam.scan_points.transform_points` on sensor-frame points (beam direction
+    cosines from NumPy), so that every backend's rays land in the same cells."""
+    n = ranges.shape[0]
+    ends = np.empty((n, 2))
+    is_hit = np.empty(n, dtype=np.bool_)
+    m = 0
+    for i in range(n):
+        r = ranges[i]
+        hit = math.isfinite(r)
+        if not hit:
+            if no_return_m <= 0.0:
+                continue
+            r = no_return_m
+        px = r * cos_a[i]
+        py = r * sin_a[i]
+        ends[m, 0] = ((y0 + s * px + c * py) - oy) / res
+        ends[m, 1] = ((x0 + c * px - s * py) - ox) / res
+        is_hit[m] = hit
+        m += 1
+    origin = np.array([(y0 - oy) / res, (x0 - ox) / res])
+    cells, n_hit = scan_cells_nb(origin, ends[:m], is_hit[:m], stamp.shape[0], stamp.shape[1],
+                                 stamp, scan_id)
+    return _apply_cells(logodds, ros, mask, cells, n_hit, l_hit, l_miss, lmin, lmax, locc,
+                        lfree)
 
 
 def insert_scan_inplace(
@@ -160,10 +173,16 @@ def insert_scan_inplace(
     """
     no_return_m = (cfg.no_return_range_m if cfg.no_return_range_m is not None
                    else scan.range_max_m) if cfg.insert_no_return else 0.0
-    origin_rc, ends, is_hit = scan_rays(spec, pose, scan, float(no_return_m))
-    cells, n_hit = scan_cells(origin_rc, ends, is_hit, stamp, int(scan_id))
-    return int(_apply_cells(logodds, ros, count_mask, cells, n_hit, cfg.l_hit, cfg.l_miss,
-                            cfg.logodds_min, cfg.logodds_max, cfg.l_occupied, cfg.l_free))
+    if not stamp.flags.c_contiguous or stamp.dtype != np.int32:
+        raise ValueError("insert_scan_inplace: stamp must be a C-contiguous int32 array")
+    a = scan.angles_rad
+    yaw = np.float64(pose.yaw_rad)  # NumPy's cos/sin, as transform_points
+    return int(_insert_scan(
+        logodds, ros, stamp, count_mask, np.int32(scan_id), float(pose.x_m), float(pose.y_m),
+        float(np.cos(yaw)), float(np.sin(yaw)), np.asarray(scan.ranges_m, dtype=np.float64),
+        np.cos(a), np.sin(a), float(no_return_m), spec.origin_x_m, spec.origin_y_m,
+        spec.resolution_m, cfg.l_hit, cfg.l_miss, cfg.logodds_min, cfg.logodds_max,
+        cfg.l_occupied, cfg.l_free))
 
 
 @njit(cache=True)
