@@ -1,8 +1,11 @@
 """GMapping-style Rao–Blackwellized particle filter SLAM (Grisetti, Stachniss, Burgard,
 "Improved Techniques for Grid Mapping with Rao-Blackwellized Particle Filters", IEEE T-RO 2007).
 
-Per update and particle: predict with odometry; scan-match (hill climbing on the particle's own
-map) from the prediction to the mode of the observation likelihood; if the match succeeds, draw
+Per update: a lattice search on the best particle's map, over a window scaled to the odometry
+motion since the last processed scan, corrects the odometry increment (ours, for sparse scans:
+:class:`~eeslam.slam.rbpf_options.SearchWindowOptions`). Then per particle: predict with the
+corrected increment; scan-match (hill climbing on the particle's own map) from the prediction
+to the mode of the observation likelihood; if the match succeeds, draw
 the new pose from the Gaussian approximation of the improved proposal around the mode
 (Eqs. 18-21) and multiply the weight by its normaliser ``η``; otherwise sample the odometry
 motion model and weight by the scan likelihood. Resample (systematic) only when
