@@ -42,25 +42,46 @@ def quantise(p: np.ndarray | float) -> np.ndarray:
     return np.ceil(np.asarray(p, dtype=np.float64) * 255.0).clip(0, 255).astype(np.uint8)
 
 
+@nb.njit(cache=True)
+def _pyramid(prob, levels, fill):  # pragma: no cover
+    """:func:`precompute_pyramid` in one pass per level (no temporaries)."""
+    pad = 2 ** (levels - 1)
+    ny, nx = prob.shape
+    out = np.empty((levels, ny + 2 * pad, nx + 2 * pad), dtype=np.uint8)
+    base = out[0]
+    base[:, :] = fill
+    for r in range(ny):
+        for c in range(nx):
+            v = math.ceil(np.float64(prob[r, c]) * 255.0)
+            base[r + pad, c + pad] = 0 if v < 0.0 else (255 if v > 255.0 else int(v))
+    H, W = base.shape
+    col = np.empty((H, W), dtype=np.uint8)
+    for h in range(1, levels):
+        w = 2 ** (h - 1)
+        cur = out[h - 1]
+        for r in range(H):  # max over rows r, r + w
+            for c in range(W):
+                a = cur[r, c]
+                if r + w < H and cur[r + w, c] > a:
+                    a = cur[r + w, c]
+                col[r, c] = a
+        nxt = out[h]
+        for r in range(H):  # then over columns c, c + w
+            for c in range(W):
+                a = col[r, c]
+                if c + w < W and col[r, c + w] > a:
+                    a = col[r, c + w]
+                nxt[r, c] = a
+    return out, pad
+
+
 def precompute_pyramid(prob: np.ndarray, levels: int, p_min: float) -> tuple[np.ndarray, int]:
     """Max-pooled grids ``(levels, ny + 2 pad, nx + 2 pad)`` uint8 (``ceil(255 p)``) and ``pad``.
 
     Level ``h`` holds ``max(prob[r:r + 2^h, c:c + 2^h])`` (padded with ``p_min``).
     """
-    pad = 2 ** (levels - 1)
-    base = np.pad(quantise(prob), pad, constant_values=quantise(p_min))
-    out = np.empty((levels,) + base.shape, dtype=np.uint8)
-    out[0] = base
-    cur = base
-    for h in range(1, levels):
-        w = 2 ** (h - 1)
-        nxt = cur.copy()
-        np.maximum(cur[:-w, :], cur[w:, :], out=nxt[:-w, :])
-        nxt2 = nxt.copy()
-        np.maximum(nxt[:, :-w], nxt[:, w:], out=nxt2[:, :-w])
-        out[h] = nxt2
-        cur = nxt2
-    return out, pad
+    out, pad = _pyramid(np.ascontiguousarray(prob), int(levels), np.uint8(quantise(p_min)))
+    return out, int(pad)
 
 
 @nb.njit(cache=True)

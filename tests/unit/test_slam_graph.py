@@ -139,3 +139,21 @@ def test_covariance_shrinks_as_constraints_are_added() -> None:
     after = np.linalg.det(pg.marginal(7))
     assert mid < 0.5 * before
     assert after < mid
+
+
+def test_pyramid_level_h_is_the_max_over_each_2h_window() -> None:
+    """Eq. (14): level ``h`` at ``(r, c)`` is the max of the padded quantised grid over
+    ``[r, r + 2^h) x [c, c + 2^h)`` (clipped at the far edges)."""
+    from eeslam.slam.scan_matching import quantise
+
+    rng = np.random.default_rng(2)
+    prob = rng.random((23, 31)).astype(np.float32)
+    pyr, pad = precompute_pyramid(prob, 4, 0.12)
+    assert pad == 8 and pyr.shape == (4, 23 + 16, 31 + 16)
+    base = np.pad(quantise(prob), pad, constant_values=quantise(0.12))
+    assert np.array_equal(pyr[0], base)
+    for h in range(1, 4):
+        w = 2**h
+        for r in range(0, base.shape[0], 3):
+            for c in range(0, base.shape[1], 5):
+                assert pyr[h, r, c] == base[r:r + w, c:c + w].max()
