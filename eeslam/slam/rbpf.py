@@ -1,8 +1,11 @@
 """GMapping-style Rao–Blackwellized particle filter SLAM (Grisetti, Stachniss, Burgard,
 "Improved Techniques for Grid Mapping with Rao-Blackwellized Particle Filters", IEEE T-RO 2007).
 
-Per update and particle: predict with odometry; scan-match (hill climbing on the particle's own
-map) from the prediction to the mode of the observation likelihood; if the match succeeds, draw
+Per update: a lattice search on the best particle's map, over a window scaled to the odometry
+motion since the last processed scan, corrects the odometry increment (ours, for sparse scans:
+:class:`~eeslam.slam.rbpf_options.SearchWindowOptions`). Then per particle: predict with the
+corrected increment; scan-match (hill climbing on the particle's own map) from the prediction
+to the mode of the observation likelihood; if the match succeeds, draw
 the new pose from the Gaussian approximation of the improved proposal around the mode
 (Eqs. 18-21) and multiply the weight by its normaliser ``η``; otherwise sample the odometry
 motion model and weight by the scan likelihood. Resample (systematic) only when
@@ -19,14 +22,17 @@ cached :meth:`RbpfSlam.occupancy`) do not change.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
-from eeslam.geometry import se2_compose, wrap_angle
+from eeslam.geometry import se2_between, se2_compose, wrap_angle
 from eeslam.slam.base import SlamInput
-from eeslam.slam.probability_grid import logit
-from eeslam.slam.rbpf_kernels import gaussian_proposal, hill_climb, score_and_likelihood
-from eeslam.slam.scan_points import scan_to_points, transform_points, voxel_filter
+from eeslam.slam.grid_update import logit
+from eeslam.slam.options import merge_sections
+from eeslam.slam.rbpf_kernels import free_back_points, lattice_search, propagate_particles
+from eeslam.slam.rbpf_options import RbpfOptions
+from eeslam.slam.scan_points import scan_to_points, voxel_filter
 from eeslam.slam.tiled_map import LOGODDS_SCALE, UNKNOWN, TiledMaps
 from eeslam.types import GridSpec, OccupancyGrid, Pose2D
 
@@ -39,64 +45,41 @@ def systematic_resample(weights: np.ndarray, rng: np.random.Generator) -> np.nda
 
 
 class RbpfSlam:
-    """GMapping-style RBPF; constructor arguments are the config values of
-    ``conf/slam/rbpf.yaml``."""
+    """GMapping-style RBPF. Configured by one :class:`RbpfOptions` (or its nested sections as
+    keyword mappings, as ``conf/slam/rbpf.yaml`` holds them; keyword sections override
+    ``options`` key by key)."""
 
     name = "rbpf"
 
-    def __init__(
-        self,
-        n_particles: int = 30,
-        max_range_m: float = 30.0,
-        missing_ray_length_m: float = 5.0,
-        voxel_filter_m: float = 0.1,
-        hit_probability: float = 0.7,
-        miss_probability: float = 0.4,
-        min_probability: float = 0.12,
-        max_probability: float = 0.97,
-        tile_cells: int = 32,
-        odom_alphas: tuple[float, float, float, float] = (0.1, 0.2, 0.1, 0.2),
-        kernel_cells: int = 1,
-        sigma_score_m: float = 0.05,
-        sigma_likelihood_m: float = 0.075,
-        obs_sigma_gain: float = 3.0,
-        match_step_m: float = 0.05,
-        match_step_deg: float = 3.0,
-        match_step_per_m: float = 0.0,
-        match_step_deg_per_m: float = 0.0,
-        match_refinements: int = 5,
-        min_match_score_fraction: float = 0.3,
-        resample_threshold: float = 0.5,
-        linear_update_m: float = 1.0,
-        angular_update_deg: float = 11.46,
-        temporal_update_s: float = -1.0,
-        occupied_threshold: float = 0.65,
-        free_threshold: float = 0.35,
-    ) -> None:
-        self.n = int(n_particles)
-        self.max_range_m = float(max_range_m)
-        self.missing_ray_m = float(missing_ray_length_m)
-        self.voxel_m = float(voxel_filter_m)
-        s = LOGODDS_SCALE
-        self.l_params = (int(round(logit(hit_probability) * s)),
-                         int(round(logit(miss_probability) * s)),
-                         int(round(logit(min_probability) * s)),
-                         int(round(logit(max_probability) * s)))
-        self.tile = int(tile_cells)
-        self.alphas = np.asarray(list(odom_alphas), dtype=np.float64)
-        self.kernel = int(kernel_cells)
-        self.sig = (float(sigma_score_m), float(sigma_likelihood_m))
+    def __init__(self, options: RbpfOptions | None = None, **sections: Any) -> None:
+        self.opts = o = merge_sections(RbpfOptions, options, sections)
+        self.n = o.particles.n_particles
+        self.max_range_m = o.range.max_range_m
+        self.missing_ray_m = o.range.missing_ray_length_m
+        self.voxel_m = o.range.voxel_filter_m
+        s, mp = LOGODDS_SCALE, o.map
+        self.l_params = (int(round(logit(mp.hit_probability) * s)),
+                         int(round(logit(mp.miss_probability) * s)),
+                         int(round(logit(mp.min_probability) * s)),
+                         int(round(logit(mp.max_probability) * s)))
+        self.tile = mp.tile_cells
+        self.alphas = np.asarray(o.motion_model.odom_alphas, dtype=np.float64)
+        lk = o.likelihood
+        self.kernel = lk.kernel_cells
+        self.sig = (lk.sigma_score_m, lk.sigma_likelihood_m)
         # log-weight increments are divided by obsSigmaGain (GMapping's normalize() also divides
         # by N; see docs/ASSUMPTIONS.md)
-        self.temperature = float(obs_sigma_gain)
-        self.step = (float(match_step_m), math.radians(match_step_deg), int(match_refinements))
+        self.temperature = lk.obs_sigma_gain
+        sm = o.scan_matcher
+        self.step = (sm.step_m, math.radians(sm.step_deg), sm.refinements)
         # initial hill-climbing steps grow with the odometry travel (sparse scans; 0: fixed)
-        self.step_growth = (float(match_step_per_m), math.radians(match_step_deg_per_m))
-        self.min_score_frac = float(min_match_score_fraction)
-        self.resample_threshold = float(resample_threshold)
-        self.update_thresholds = (float(linear_update_m), math.radians(angular_update_deg))
-        self.temporal_update_s = float(temporal_update_s)  # < 0: no time-based updates
-        self.thresholds = (float(occupied_threshold), float(free_threshold))
+        self.step_growth = (sm.step_per_m, math.radians(sm.step_deg_per_m))
+        self.min_score_frac = sm.min_score_fraction
+        self.resample_threshold = o.particles.resample_threshold
+        up = o.update
+        self.update_thresholds = (up.linear_update_m, math.radians(up.angular_update_deg))
+        self.temporal_update_s = up.temporal_update_s  # < 0: no time-based updates
+        self.thresholds = (mp.occupied_threshold, mp.free_threshold)
         self.n_resamples = 0
         self.poses = np.zeros((self.n, 3))
         self.log_w = np.zeros(self.n)
@@ -114,6 +97,9 @@ class RbpfSlam:
         self.moved = np.zeros(2)
         self.travel_m = 0.0
         self.n_resamples = 0
+        self.n_seed_searches = 0
+        self.n_match_failures = 0  # particle steps whose scan match fell below the minimum
+        self.turn_rad = 0.0
         self.n_processed = 0
         self.last_update_t_s = 0.0
         self.map_version = 0
@@ -135,9 +121,10 @@ class RbpfSlam:
     def _insert_all(self, hits: np.ndarray, misses: np.ndarray, only: int | None = None) -> None:
         rays = np.vstack([hits, misses])
         is_hit = np.r_[np.ones(len(hits), bool), np.zeros(len(misses), bool)]
-        for k in range(self.n) if only is None else [only]:
-            ends = self._cells(transform_points(self.poses[k], rays))
-            self.maps.insert(k, self._cells(self.poses[k, :2]), ends, is_hit, *self.l_params)
+        s = self.spec
+        poses = self.poses if only is None else self.poses[only:only + 1]
+        self.maps.insert_all(poses, rays, is_hit, (s.origin_x_m, s.origin_y_m), s.resolution_m,
+                             *self.l_params, first=0 if only is None else only)
 
     def _kernel_args(self) -> tuple[float, float, float, int, float, int, float, float]:
         s = self.spec
@@ -145,31 +132,57 @@ class RbpfSlam:
                 0, self.sig[0], self.sig[1])
 
     # ---- the filter -----------------------------------------------------------------------
-    def _propagate(self, k: int, delta: np.ndarray, var: np.ndarray, pts: np.ndarray) -> float:
-        """Move particle ``k``; return its log-weight increment."""
+    def search_window(self) -> tuple[float, float]:
+        """Linear (m) and angular (rad) half-windows of the seeding search for the odometry
+        motion since the last processed scan (travel ``travel_m``, rotation ``turn_rad``)."""
+        o = self.opts.search_window
+        d, dth = self.travel_m, self.turn_rad
+        lin = min(o.linear_window_m + o.linear_window_per_m * d, o.max_linear_window_m)
+        ang_deg = (o.angular_window_deg + math.degrees(o.angular_window_per_rad * dth)
+                   + o.angular_window_deg_per_m * d)
+        return lin, math.radians(min(ang_deg, o.max_angular_window_deg))
+
+    def _seed_correction(self, delta: np.ndarray, pts: np.ndarray, var: np.ndarray
+                         ) -> np.ndarray:
+        """``delta ⊕ c``: ``c`` the correction of the best particle's prediction found by the
+        lattice search (:class:`SearchWindowOptions`); ``delta`` itself when the search is off
+        or finds nothing better."""
+        lin_w, ang_w = self.search_window()
+        o = self.opts.search_window
+        if lin_w <= 0.0 and ang_w <= 0.0:
+            return delta
+        self.n_seed_searches += 1
+        k = self.best
         pred = se2_compose(self.poses[k], delta)
-        tab = self.maps.tables[k]
-        kargs = self._kernel_args()
+        kx = self._kernel_args()
+        pts = np.ascontiguousarray(pts, dtype=np.float64)
+        back = free_back_points(pts, kx[4])  # type: ignore[call-arg]
+        match, _ = lattice_search(  # type: ignore[call-arg]
+            self.maps.tables[k], self.maps.pool, pred, var, pts, back, kx[0], kx[1], kx[2],
+            kx[3], kx[5], kx[6], kx[7], lin_w, o.linear_step_m, ang_w,
+            math.radians(o.angular_step_deg))
+        if np.array_equal(match, pred):
+            return delta
+        return np.asarray(se2_compose(delta, se2_between(pred, match)), dtype=np.float64)
+
+    def _propagate_all(self, delta: np.ndarray, var: np.ndarray, pts: np.ndarray) -> np.ndarray:
+        """Move every particle (:func:`propagate_particles`); their log-weight increments,
+        divided by the temperature (``obsSigmaGain``)."""
         lin, ang, nref = self.step
         d = self.travel_m
         grow = max(1.0, self.step_growth[0] * d / lin, self.step_growth[1] * d / ang)
         if grow > 1.0:  # start coarser, end at the same finest step
             extra = math.ceil(math.log2(grow))
             lin, ang, nref = lin * 2**extra, ang * 2**extra, nref + extra
-        mode, sc = hill_climb(  # type: ignore[call-arg]
-            tab, self.maps.pool, pred, pts, *kargs, lin, ang, nref)
-        if sc > self.min_score_frac * pts.shape[0]:
-            mean, cov, log_eta = gaussian_proposal(  # type: ignore[call-arg]
-                tab, self.maps.pool, mode, pred, var, pts, *kargs, self.spec.resolution_m,
-                math.radians(0.5))
-            cov = cov + np.diag([1e-8, 1e-8, 1e-10])
-            new = self.rng.multivariate_normal(mean, cov)
-            self.poses[k] = [new[0], new[1], float(wrap_angle(new[2]))]
-            return log_eta / self.temperature
-        noise = self.rng.normal(0.0, np.sqrt(var))
-        self.poses[k] = se2_compose(self.poses[k], delta + noise)
-        _, lik = score_and_likelihood(tab, self.maps.pool, self.poses[k], pts, *kargs)
-        return lik / self.temperature
+        z_prop = self.rng.standard_normal((self.n, 3))
+        z_motion = self.rng.standard_normal((self.n, 3))
+        inc, n_failed = propagate_particles(  # type: ignore[call-arg]
+            self.maps.tables, self.maps.pool, self.poses, np.asarray(delta, dtype=np.float64),
+            var, np.ascontiguousarray(pts, dtype=np.float64), *self._kernel_args(), lin, ang,
+            nref, self.min_score_frac * pts.shape[0], self.spec.resolution_m, math.radians(0.5),
+            z_prop, z_motion)
+        self.n_match_failures += int(n_failed)
+        return np.asarray(inc) / self.temperature
 
     def _resample_if_needed(self) -> None:
         w = np.exp(self.log_w - self.log_w.max())
@@ -204,10 +217,11 @@ class RbpfSlam:
             self._record(inp.t_s)
             return
         self.travel_m = float(self.moved[0])  # odometry travel since the last processed scan
+        self.turn_rad = float(self.moved[1])
         self.moved[:] = 0.0
         var = self._motion_var(delta)
-        for k in range(self.n):
-            self.log_w[k] += self._propagate(k, delta, var, pts)
+        delta = self._seed_correction(delta, pts, var)
+        self.log_w += self._propagate_all(delta, var, pts)
         self._resample_if_needed()
         self._insert_all(hits, misses)
         self._processed(inp.t_s)

@@ -12,91 +12,125 @@ Log-odds are stored as ``int16`` in units of ``1 / LOGODDS_SCALE``.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 
-from eeslam.slam.cell_walk import walk_cells
+from eeslam.slam.grid_update import log_odds_update, scan_cells, scan_cells_nb
 
 UNKNOWN = np.int16(-32768)
 LOGODDS_SCALE = 1000.0
 
 
 @nb.njit(cache=True)
-def get_cell(table, pool, r, c):  # pragma: no cover - numba
-    """Log-odds (int) of cell ``(r, c)``, or ``UNKNOWN``; out of the grid is unknown."""
-    T = pool.shape[1]
-    tr = r // T
-    tc = c // T
-    if r < 0 or c < 0 or tr >= table.shape[0] or tc >= table.shape[1]:
+def tile_shift(tile):  # type: ignore[no-untyped-def]  # pragma: no cover - numba
+    """``log2(tile)`` for a power-of-two tile side (cell -> tile by a shift, not a division)."""
+    shift = 0
+    while (1 << shift) < tile:
+        shift += 1
+    return shift
+
+
+@nb.njit(cache=True, inline="always")
+def get_cell(table, pool, shift, r, c):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """Log-odds (int) of cell ``(r, c)``, or ``UNKNOWN``; out of the grid is unknown.
+    ``shift = log2(tile)`` (:func:`tile_shift`): this lookup is the particle filter's hot path."""
+    if r < 0 or c < 0:
+        return -32768
+    tr = r >> shift
+    tc = c >> shift
+    if tr >= table.shape[0] or tc >= table.shape[1]:
         return -32768
     t = table[tr, tc]
     if t < 0:
         return -32768
-    return pool[t, r - tr * T, c - tc * T]
+    m = (1 << shift) - 1
+    return pool[t, r & m, c & m]
 
 
 @nb.njit(cache=True)
-def insert_scan(table, pool, refcount, free_stack, free_n, stamp, sid, tstamp, origin_rc,
-                end_rc, is_hit, l_hit, l_miss, l_min, l_max, ny, nx):  # pragma: no cover
-    """Ray-cast one scan into one particle's map (copy-on-write). Every cell changes at most
-    once (``stamp``/``sid``). Returns the number of tiles used, or ``-needed`` when the pool's
-    free list is too short (nothing is written then; grow the pool and call again)."""
+def apply_cells(table, pool, refcount, free_stack, free_n, tstamp, sid, cells, n_hit, nx,
+                l_hit, l_miss, l_min, l_max):  # pragma: no cover
+    """Apply one scan's cells (:func:`eeslam.slam.grid_update.scan_cells`: flat indices, the
+    first ``n_hit`` hits) to one particle's map with the one update rule, copying a tile on
+    its first write when it is shared or new (copy-on-write). Returns the number of tiles
+    copied, or ``-needed`` when the pool's free list is too short (nothing is written then;
+    grow the pool and call again)."""
     T = pool.shape[1]
-    cells = np.empty((8192, 2), dtype=np.int64)
-    # phase 1: tiles that need a fresh or private copy
-    need = 0
-    for i in range(end_rc.shape[0]):
-        m = walk_cells(origin_rc[0], origin_rc[1], end_rc[i, 0], end_rc[i, 1], cells)
-        for k in range(m):
-            r, c = cells[k, 0], cells[k, 1]
-            if r < 0 or c < 0 or r >= ny or c >= nx:
-                continue
-            tr, tc = r // T, c // T
-            if tstamp[tr, tc] == sid:
-                continue
-            tstamp[tr, tc] = sid
-            t = table[tr, tc]
-            if t < 0 or refcount[t] > 1:
-                need += 1
+    need = 0  # phase 1: tiles that need a fresh or private copy
+    for j in range(cells.shape[0]):
+        r = cells[j] // nx
+        c = cells[j] - r * nx
+        tr, tc = r // T, c // T
+        if tstamp[tr, tc] == sid:
+            continue
+        tstamp[tr, tc] = sid
+        t = table[tr, tc]
+        if t < 0 or refcount[t] > 1:
+            need += 1
     if need > free_n[0]:
         return -need
     used = 0
-    for i in range(end_rc.shape[0]):
-        m = walk_cells(origin_rc[0], origin_rc[1], end_rc[i, 0], end_rc[i, 1], cells)
-        for k in range(m):
-            r, c = cells[k, 0], cells[k, 1]
-            if r < 0 or c < 0 or r >= ny or c >= nx or stamp[r, c] == sid:
-                continue
-            hit = is_hit[i] and k == m - 1
-            if not hit and k == m - 1:
-                continue
-            stamp[r, c] = sid
-            tr, tc = r // T, c // T
-            t = table[tr, tc]
-            if t < 0 or refcount[t] > 1:
-                free_n[0] -= 1
-                nt = free_stack[free_n[0]]
-                if t < 0:
-                    pool[nt] = -32768
-                else:
-                    pool[nt] = pool[t]
-                    refcount[t] -= 1
-                refcount[nt] = 1
-                table[tr, tc] = nt
-                t = nt
-                used += 1
-            v = pool[t, r - tr * T, c - tc * T]
-            base = 0 if v == -32768 else v
-            nv = base + (l_hit if hit else l_miss)
-            nv = min(max(nv, l_min), l_max)
-            pool[t, r - tr * T, c - tc * T] = nv
+    for j in range(cells.shape[0]):
+        r = cells[j] // nx
+        c = cells[j] - r * nx
+        tr, tc = r // T, c // T
+        t = table[tr, tc]
+        if t < 0 or refcount[t] > 1:
+            free_n[0] -= 1
+            nt = free_stack[free_n[0]]
+            if t < 0:
+                pool[nt] = -32768
+            else:
+                pool[nt] = pool[t]
+                refcount[t] -= 1
+            refcount[nt] = 1
+            table[tr, tc] = nt
+            t = nt
+            used += 1
+        v = pool[t, r - tr * T, c - tc * T]
+        base = 0 if v == -32768 else v
+        pool[t, r - tr * T, c - tc * T] = log_odds_update(
+            base, l_hit if j < n_hit else l_miss, l_min, l_max)
     return used
+
+
+@nb.njit(cache=True)
+def insert_particles(tables, pool, refcount, free_stack, free_n, stamp, tstamp, sid, poses, rays,
+                     is_hit, ox, oy, res, k0, l_hit, l_miss, l_min, l_max):  # pragma: no cover
+    """Insert robot-frame ``rays`` (m, 2) at each particle's pose ``poses[k]`` (map frame),
+    particles ``k0, k0 + 1, ...``: the one map-update kernel, then :func:`apply_cells`.
+    Returns ``(k, needed, sid)``: ``k = n`` when done, else the particle whose tiles did not
+    fit (``needed`` free tiles; grow the pool and call again from ``k``)."""
+    ny, nx = stamp.shape
+    m = rays.shape[0]
+    end_rc = np.empty((m, 2))
+    origin_rc = np.empty(2)
+    for k in range(k0, poses.shape[0]):
+        c = math.cos(poses[k, 2])
+        s = math.sin(poses[k, 2])
+        origin_rc[0] = (poses[k, 1] - oy) / res
+        origin_rc[1] = (poses[k, 0] - ox) / res
+        for i in range(m):
+            end_rc[i, 0] = (poses[k, 1] + s * rays[i, 0] + c * rays[i, 1] - oy) / res
+            end_rc[i, 1] = (poses[k, 0] + c * rays[i, 0] - s * rays[i, 1] - ox) / res
+        sid += 1
+        cells, n_hit = scan_cells_nb(origin_rc, end_rc, is_hit, ny, nx, stamp, sid)
+        sid += 1
+        got = apply_cells(tables[k], pool, refcount, free_stack, free_n, tstamp, sid, cells,
+                          n_hit, nx, l_hit, l_miss, l_min, l_max)
+        if got < 0:
+            return k, -got, sid
+    return poses.shape[0], 0, sid
 
 
 class TiledMaps:
     """The pool, free list and per-particle tables of ``n`` particle maps on one grid."""
 
     def __init__(self, n: int, ny: int, nx: int, tile: int = 32, capacity: int = 256) -> None:
+        if tile < 1 or tile & (tile - 1):
+            raise ValueError(f"tile side must be a power of two, got {tile}")
         self.ny, self.nx, self.tile = int(ny), int(nx), int(tile)
         self.tables = np.full((n, -(-ny // tile), -(-nx // tile)), -1, dtype=np.int32)
         self.pool = np.full((capacity, tile, tile), UNKNOWN, dtype=np.int16)
@@ -122,15 +156,37 @@ class TiledMaps:
 
     def insert(self, k: int, origin_rc: np.ndarray, end_rc: np.ndarray, is_hit: np.ndarray,
                l_hit: int, l_miss: int, l_min: int, l_max: int) -> None:
-        """Insert rays into particle ``k``'s map (fractional cell coordinates)."""
+        """Insert rays into particle ``k``'s map (fractional cell coordinates ``(row, col)``)
+        with the one map-update kernel (:mod:`eeslam.slam.grid_update`)."""
+        self.sid += 1
+        cells, n_hit = scan_cells(origin_rc, end_rc, is_hit, self.stamp, self.sid)
         while True:
-            self.sid += 1
-            got = insert_scan(self.tables[k], self.pool, self.refcount, self.free_stack,
-                              self.free_n, self.stamp, self.sid, self.tstamp, origin_rc, end_rc,
-                              is_hit, l_hit, l_miss, l_min, l_max, self.ny, self.nx)
+            self.sid += 1  # a fresh id for the tile stamps of this attempt
+            got = apply_cells(self.tables[k], self.pool, self.refcount, self.free_stack,
+                              self.free_n, self.tstamp, self.sid, cells, n_hit, self.nx,
+                              l_hit, l_miss, l_min, l_max)
             if got >= 0:
                 return
             self._grow(-got)
+
+    def insert_all(self, poses: np.ndarray, rays: np.ndarray, is_hit: np.ndarray,
+                   origin_xy: tuple[float, float], resolution_m: float, l_hit: int, l_miss: int,
+                   l_min: int, l_max: int, first: int = 0) -> None:
+        """Insert robot-frame ``rays`` (m, 2) into the maps of particles ``first, first + 1,
+        ...`` at their poses ``poses`` (n, 3) (map frame; the grid's cell ``(0, 0)`` at
+        ``origin_xy``)."""
+        k = 0
+        rays = np.ascontiguousarray(rays, dtype=np.float64)
+        hit = np.asarray(is_hit, dtype=np.bool_)
+        while k < poses.shape[0]:
+            k, need, self.sid = insert_particles(
+                self.tables[first:first + poses.shape[0]], self.pool, self.refcount,
+                self.free_stack, self.free_n, self.stamp, self.tstamp, np.int64(self.sid),
+                poses, rays, hit, float(origin_xy[0]), float(origin_xy[1]),
+                float(resolution_m), k, l_hit, l_miss, l_min, l_max)
+            self.sid = int(self.sid)
+            if need:
+                self._grow(need)
 
     def share_from(self, src: int) -> None:
         """Make every particle's map the (shared) map of particle ``src``."""
