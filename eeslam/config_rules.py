@@ -5,8 +5,8 @@ dotted key, its type and its range (:class:`eeslam.run_settings.Rule`). A key th
 does not have (another backend's option) is not checked; every number anywhere in the config
 must be finite. :func:`check_groups` raises :class:`~eeslam.errors.EeslamInputError` naming the
 key, the value and what is allowed, so ``eeslam-run`` / ``eeslam-train`` exit 2 with one line
-before anything is built — ``slam.n_particles=0`` never reaches NumPy, and a cell size of 1e-6 m
-never asks for terabytes.
+before anything is built — ``slam.particles.n_particles=0`` never reaches NumPy, and a cell
+size of 1e-6 m never asks for terabytes.
 
 The ranges are wide: they refuse what cannot mean anything (a probability of 2, zero particles,
 a negative step budget, a cell finer than 1 cm), not what is merely unusual. Memory that depends
@@ -70,20 +70,29 @@ SIM_RULES: tuple[Rule, ...] = (
 )
 
 SLAM_RULES: tuple[Rule, ...] = (
-    # rbpf (flat)
-    _count("slam.n_particles", 1, 10_000), _pos("slam.max_range_m", 1000.0),
-    _nonneg("slam.missing_ray_length_m", 1000.0), _nonneg("slam.voxel_filter_m", 10.0),
-    _prob("slam.hit_probability"), _prob("slam.miss_probability"),
-    _prob("slam.min_probability"), _prob("slam.max_probability"),
-    _count("slam.tile_cells", 1, 4096), _count("slam.kernel_cells", 0, 100),
-    _pos("slam.sigma_score_m", 100.0), _pos("slam.sigma_likelihood_m", 100.0),
-    _pos("slam.obs_sigma_gain", BIG), _pos("slam.match_step_m", 100.0),
-    _pos("slam.match_step_deg", 360.0), _count("slam.match_refinements", 0, 1000),
-    _prob("slam.min_match_score_fraction", closed=True),
-    _prob("slam.resample_threshold", closed=True),
-    _nonneg("slam.linear_update_m"), _nonneg("slam.angular_update_deg", 360.0),
-    Rule("slam.temporal_update_s", "float", -BIG, BIG),
-    _prob("slam.occupied_threshold", closed=True), _prob("slam.free_threshold", closed=True),
+    # rbpf (sections, eeslam/slam/rbpf_options.py)
+    _count("slam.particles.n_particles", 1, 10_000),
+    _prob("slam.particles.resample_threshold", closed=True),
+    _prob("slam.map.hit_probability"), _prob("slam.map.miss_probability"),
+    _prob("slam.map.min_probability"), _prob("slam.map.max_probability"),
+    _count("slam.map.tile_cells", 1, 4096),
+    _prob("slam.map.occupied_threshold", closed=True),
+    _prob("slam.map.free_threshold", closed=True),
+    _count("slam.likelihood.kernel_cells", 0, 100),
+    _pos("slam.likelihood.sigma_score_m", 100.0),
+    _pos("slam.likelihood.sigma_likelihood_m", 100.0),
+    _pos("slam.likelihood.obs_sigma_gain", BIG),
+    _pos("slam.scan_matcher.step_m", 100.0), _pos("slam.scan_matcher.step_deg", 360.0),
+    _count("slam.scan_matcher.refinements", 0, 1000),
+    _prob("slam.scan_matcher.min_score_fraction", closed=True),
+    _nonneg("slam.search_window.linear_window_m", 100.0),
+    _nonneg("slam.search_window.max_linear_window_m", 100.0),
+    _nonneg("slam.search_window.angular_window_deg", 360.0),
+    _nonneg("slam.search_window.max_angular_window_deg", 360.0),
+    _pos("slam.search_window.linear_step_m", 100.0),
+    _pos("slam.search_window.angular_step_deg", 360.0),
+    _nonneg("slam.update.linear_update_m"), _nonneg("slam.update.angular_update_deg", 360.0),
+    Rule("slam.update.temporal_update_s", "float", -BIG, BIG),
     # graph (sections)
     _pos("slam.range.max_range_m", 1000.0), _nonneg("slam.range.missing_ray_length_m", 1000.0),
     _nonneg("slam.range.voxel_filter_m", 10.0),

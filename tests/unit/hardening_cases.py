@@ -521,16 +521,19 @@ def _config_top(add: Add) -> None:
 def _config_groups(add: Add) -> None:
     # --- config entry: group values
     for ovs, needle, kind in [
-        (("slam=rbpf", "slam.n_particles=0"), "slam.n_particles: got 0", TRACE),
+        (("slam=rbpf", "slam.particles.n_particles=0"), "slam.particles.n_particles: got 0",
+         TRACE),
         (("slam=graph", "slam.submaps.resolution_m=1e-6"), "slam.submaps.resolution_m", TRACE),
         (("env.resolution_m=1e6",), "env.resolution_m: got 1000000.0", SILENT),
         (("env.resolution_m=0",), "env.resolution_m", TRACE),
         (("env.margin_m=-1",), "env.margin_m", SILENT),
         (("env.start_clearance_m=nan",), "env.start_clearance_m", SILENT),
         (("agent=ddpg_bee", "agent.train.num_envs=0"), "agent.train.num_envs: got 0", TRACE),
-        (("slam=rbpf", "slam.hit_probability=1.0"), "slam.hit_probability", TRACE),
-        (("slam=rbpf", "slam.sigma_score_m=nan"), "slam.sigma_score_m: got nan", SILENT),
-        (("slam=rbpf", "slam.n_particles=2.5"), "slam.n_particles", SILENT),
+        (("slam=rbpf", "slam.map.hit_probability=1.0"), "slam.map.hit_probability", TRACE),
+        (("slam=rbpf", "slam.likelihood.sigma_score_m=nan"),
+         "slam.likelihood.sigma_score_m: got nan", SILENT),
+        (("slam=rbpf", "slam.particles.n_particles=2.5"), "slam.particles.n_particles",
+         SILENT),
         (("slam.mapping.p_hit=2",), "slam.mapping.p_hit", TRACE),
         (("sim.dt_s=inf",), "sim.dt_s: got inf", SILENT), (("sim.dt_s=0",), "sim.dt_s", TRACE),
         (("sim.n_beams=0",), "sim.n_beams", TRACE),
@@ -541,7 +544,8 @@ def _config_groups(add: Add) -> None:
         (("agent=mc", "agent.speed_m_s=0"), "agent.speed_m_s", SILENT),
         (("agent=mc", "agent.n_laps=0"), "agent.n_laps", SILENT),
         (("-m", "seed=0,abc"), "seed: got 'abc'", TRACE),
-        (("-m", "slam=rbpf", "slam.n_particles=30,0"), "slam.n_particles: got 0", TRACE),
+        (("-m", "slam=rbpf", "slam.particles.n_particles=30,0"),
+         "slam.particles.n_particles: got 0", TRACE),
     ]:
         add(f"run:{' '.join(ovs)}", kind, R, " ".join(ovs), needle, entry("config", *ovs))
     for ovs, needle in [
@@ -559,7 +563,7 @@ def _config_groups(add: Add) -> None:
     ]:
         add(f"train:{' '.join(ovs)}", SILENT, T, " ".join(ovs), needle, entry("train", *ovs))
     for ovs in [(), ("seed=7",), ("max_steps=1",), ("map_done_threshold=1.0",),
-                ("seed=4294967295",), ("slam=rbpf", "slam.n_particles=1"),
+                ("seed=4294967295",), ("slam=rbpf", "slam.particles.n_particles=1"),
                 ("env.resolution_m=0.025",), ("slam=graph", "slam.submaps.resolution_m=0.1"),
                 ("-m", "env=env1,env2", "method=FD,MC"), ("agent=ddpg_bee",), ("method=Ours",),
                 ("video=true", "video_format=gif", "video_fps=5")]:
@@ -663,8 +667,9 @@ def _logs(add: Add) -> None:
     ]:
         add(f"bench:{' '.join(args)}", TRACE if "resolution" in args[1] else SILENT, SB,
             " ".join(args), needle, bench(None, *args))
-    add("bench:rbpf n_particles=0", TRACE, SB, "--backend rbpf --param n_particles=0",
-        "slam.n_particles: got 0", bench(None, "--param", "n_particles=0", backend="rbpf"))
+    add("bench:rbpf n_particles=0", TRACE, SB, "--backend rbpf --param particles.n_particles=0",
+        "slam.particles.n_particles: got 0",
+        bench(None, "--param", "particles.n_particles=0", backend="rbpf"))
     add("bench:--param python tag", CODE, SB, "--param with a !!python tag", "--param",
         bench(None, "--param", "loop_search.min_score=!!python/object/apply:os.system "
               "['touch MARKER']"))

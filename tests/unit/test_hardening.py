@@ -42,7 +42,7 @@ def test_the_checker_itself_fails_on_a_traceback_and_on_ran_code(tmp_path: Path)
 
 
 @pytest.mark.parametrize("args,needle", [
-    (["slam=rbpf", "slam.n_particles=0"], "slam.n_particles: got 0"),
+    (["slam=rbpf", "slam.particles.n_particles=0"], "slam.particles.n_particles: got 0"),
     (["-m", "hydra/launcher=joblib", "seed=0,abc"], "seed: got 'abc'"),
     (["env=map", "env.path=MAP"], "dimensions: 1 x 1 cells"),
 ])
