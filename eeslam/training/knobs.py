@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 from dataclasses import dataclass, field, fields
 from typing import Any
 
@@ -86,6 +88,9 @@ def knobs_from(node: dict[str, Any]) -> tuple[TrainKnobs, dict[str, Any]]:
                                "be >= 1 and total_env_steps >= 0")
     if knobs.collector not in ("inline", "worker"):
         raise EeslamInputError(None, "agent.train.collector", "must be 'inline' or 'worker'")
+    if not re.fullmatch(r"auto|cpu|cuda(:\d+)?", str(knobs.device)):
+        raise EeslamInputError(None, "agent.train.device", f"got {knobs.device!r}; allowed: "
+                               "auto, cpu, cuda or cuda:N")
     if knobs.updates_per_env_step < 0:
         raise EeslamInputError(None, "agent.train.updates_per_env_step", "must be >= 0")
     return knobs, rest

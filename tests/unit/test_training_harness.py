@@ -232,3 +232,12 @@ def test_the_log_records_when_each_episode_reached_the_target(tmp_path: Path) ->
     assert long_enough.any() and (~long_enough).any()
     assert (log.loc[long_enough, "steps_to_target"] == 48).all()
     assert log.loc[~long_enough, "steps_to_target"].isna().all()
+
+
+def test_the_learner_device_is_checked_where_the_knobs_enter() -> None:
+    from eeslam.training.knobs import knobs_from
+
+    with pytest.raises(EeslamInputError, match="agent.train.device"):
+        knobs_from({"device": "bogus"})
+    for ok in ("auto", "cpu", "cuda", "cuda:1"):
+        assert knobs_from({"device": ok})[0].device == ok
