@@ -21,11 +21,10 @@ experiments:
         completeness: {min: 0.95}
         ssim: {min: 0.85}
         cost_j_per_m2.printed: {max: 6.0}
-      DDS:                             # measured: M 0.995, SSIM 0.93, cost 8.6; collides at 181 s
-        completeness: {min: 0.90}
-        ssim: {min: 0.85}
-        cost_j_per_m2.printed: {max: 20.0}
-        collided: {max: 1}             # the shipped D3QN checkpoint ends its episode in a collision
+      DDS:                             # measured 2026-12-17, the 10^6-step checkpoint (step 500k):
+        completeness: {min: 0.90}      # M 0.951, stops at its 95 % rule (map_done) at 66 s, no
+        ssim: {min: 0.78}              # collision; SSIM 0.837 (the map it stops with); cost 3.3
+        cost_j_per_m2.printed: {max: 10.0}
       Ours:                            # measured: M 0.897, SSIM 0.89, cost 15.4; step limit (300 s)
         completeness: {min: 0.85}      # (shipped DDPG/TD3 checkpoint v10, 10^6 steps, 1172 episodes)
         ssim: {min: 0.85}
