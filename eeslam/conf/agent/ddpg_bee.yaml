@@ -17,6 +17,11 @@ obs:                           # the observation the network was trained on (Eq.
   map_crop_resolution_m: 0.1
   unknown_value: 0.5
   too_close: open              # v10 was trained with too-close beams reading 1 (open); blocked: 0
+  map_channels: []             # []: one map channel (v10); [free, occupied, unknown, frontier,
+                               # visited]: binary layers (eeslam/env/map_layers.py, issue #17)
+  global_cells: 0              # > 0: a g x g max-pooled global view (needs map_channels)
+  extras: []                   # [completeness, phase]: scalars in the state
+  phase_threshold: 0.95        # the "phase" extra turns 1 at this completeness
 train:                         # shared knobs: eeslam.training.knobs.TrainKnobs
   total_env_steps: 6000000     # Table 2: T = 6e6 time steps
   num_envs: 4                  # BatchActiveSlamEnv copies stepped together
@@ -74,6 +79,7 @@ train:                         # shared knobs: eeslam.training.knobs.TrainKnobs
       n_action: 2
       map_cells: 64
       map_pool: 4              # 64x64 crop at 0.1 m -> 16x16 at 0.4 m
+      map_pool_mode: mean      # mean (v10) | max (map layers: a one-cell wall survives pooling)
       conv_kernels: [4, 2]
       conv_channels: [16, 32]
       map_features: 64
