@@ -111,6 +111,12 @@ def draw_map_and_path(ax: Any, grid: OccupancyGrid, traj_true: np.ndarray,
                 label="collision", zorder=6)
 
 
+def _aspect(grid: OccupancyGrid) -> float:
+    """Height over width of a map, clipped to [0.3, 3] (a figure's height follows it)."""
+    spec = grid.spec
+    return float(np.clip(spec.height_m / max(spec.width_m, 1e-9), 0.3, 3.0))
+
+
 def _legend_below(fig: Any, axes: Any, with_map_key: bool = True) -> None:
     """One legend for the figure, below the panels (never over a map)."""
     handles, labels = [], []
@@ -142,9 +148,7 @@ def plot_run(path: Path, final_map: OccupancyGrid, traj_true: np.ndarray,
 
     del world  # the map carries its own geometry
     use_style()
-    spec = final_map.spec
-    aspect = float(np.clip(spec.height_m / max(spec.width_m, 1e-9), 0.3, 3.0))
-    fig, ax = plt.subplots(figsize=(5.5, 5.5 * aspect + 0.6), layout="constrained")
+    fig, ax = plt.subplots(figsize=(5.5, 5.5 * _aspect(final_map) + 0.6), layout="constrained")
     draw_map_and_path(ax, final_map, np.asarray(traj_true), phases, traj_est, collisions_xy)
     ax.set_title(title)
     _legend_below(fig, ax)
@@ -210,8 +214,7 @@ def _methods(runs: Sequence[RunView]) -> list[str]:
 # ----------------------------------------------------------------------------- figures
 def _panel_size(runs: Sequence[RunView], width_in: float) -> tuple[float, float]:
     """Panel ``(width, height)`` in inches following the maps' aspect (no empty bands)."""
-    ratios = [v.final_map.spec.height_m / max(v.final_map.spec.width_m, 1e-9) for v in runs]
-    return width_in, width_in * float(np.clip(max(ratios, default=1.0), 0.3, 3.0))
+    return width_in, width_in * max((_aspect(v.final_map) for v in runs), default=1.0)
 
 
 def _no_run(ax: Any) -> None:

@@ -107,3 +107,22 @@ def first_error(config_dir: Path, config_name: str, argv: Sequence[str],
     except (HydraException, OmegaConfBaseException, ValueError) as exc:
         return "overrides", one_line(exc)
     return None
+
+
+def exit_on_compose_error(prog: str, config_dir: Path, config_name: str,
+                          check: Callable[[Any], None] | None = None) -> None:
+    """The pre-flight of ``eeslam-run`` / ``eeslam-train``: with ``--verbose`` in ``sys.argv``
+    drop it (Hydra then prints its own full errors); otherwise compose every job of the command
+    line with :func:`first_error` and exit 2 with one line on the first problem."""
+    import sys
+
+    args = sys.argv[1:]
+    if "--verbose" in args:
+        sys.argv.remove("--verbose")
+        return
+    found = first_error(config_dir, config_name, args, check)
+    if found is not None:
+        kind, error = found
+        hint = " (--verbose for Hydra's full message)" if kind == "overrides" else ""
+        print(f"{prog}: error: {kind}: {error}{hint}", file=sys.stderr)
+        sys.exit(2)

@@ -83,7 +83,7 @@ def main() -> None:
         sys.stdout.write(help_text(CONF_DIR))
         return
     from eeslam.cli.callbacks import ScoreAfterMultirun  # also registers ${eeslam_variant:}
-    from eeslam.cli.compose_check import first_error
+    from eeslam.cli.compose_check import exit_on_compose_error
     from eeslam.run_settings import check_run_settings
 
     outcome = _Outcome()
@@ -94,14 +94,7 @@ def main() -> None:
     def _hydra_main(cfg: DictConfig) -> dict[str, Any]:
         return _task(cfg, outcome)
 
-    args = sys.argv[1:]
-    if "--verbose" in args:  # Hydra's own, full composition errors
-        sys.argv.remove("--verbose")
-    elif (found := first_error(CONF_DIR, "config", args, check_run_settings)) is not None:
-        kind, error = found
-        hint = " (--verbose for Hydra's full message)" if kind == "overrides" else ""
-        print(f"eeslam-run: error: {kind}: {error}{hint}", file=sys.stderr)
-        sys.exit(2)
+    exit_on_compose_error("eeslam-run", CONF_DIR, "config", check_run_settings)
     multirun = bool({"-m", "--multirun"} & set(sys.argv[1:]))
     if multirun:
         exit_on_sigterm()

@@ -51,19 +51,12 @@ def run(cfg: DictConfig) -> dict[str, Any]:
 
 def main() -> None:
     """Console entry point of ``eeslam-train``."""
-    from eeslam.cli.compose_check import first_error
+    from eeslam.cli.compose_check import exit_on_compose_error
     from eeslam.run_settings import check_run_settings
 
     errors: list[str] = []
     started: list[bool] = []
-    args = sys.argv[1:]
-    if "--verbose" in args:  # Hydra's own, full composition errors
-        sys.argv.remove("--verbose")
-    elif (found := first_error(CONF_DIR, "train", args, check_run_settings)) is not None:
-        kind, error = found
-        hint = " (--verbose for Hydra's full message)" if kind == "overrides" else ""
-        print(f"eeslam-train: error: {kind}: {error}{hint}", file=sys.stderr)
-        sys.exit(2)
+    exit_on_compose_error("eeslam-train", CONF_DIR, "train", check_run_settings)
 
     @hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="train")
     def _hydra_main(cfg: DictConfig) -> dict[str, Any]:

@@ -19,6 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
+from eeslam.geometry import world_to_cell
 from eeslam.types import GridSpec, Pose2D
 
 LAYERS = ("free", "occupied", "unknown", "frontier", "visited")
@@ -122,8 +123,8 @@ def global_view(data: np.ndarray, visited: np.ndarray, names: tuple[str, ...], s
     b = max(1, int(math.ceil(max(spec.nx, spec.ny) / g)))
     out = _pool_layers(np.ascontiguousarray(data, dtype=np.int8),
                        np.ascontiguousarray(visited, dtype=np.bool_), layer_ids(names), b, int(g))
-    col = int((pose.x_m - spec.origin_x_m) / spec.resolution_m) // b
-    row = int((pose.y_m - spec.origin_y_m) / spec.resolution_m) // b
+    row, col = (int(i[0]) // b for i in world_to_cell(spec, np.array([pose.x_m]),
+                                                      np.array([pose.y_m])))
     if 0 <= row < g and 0 <= col < g:
         out[-1, row, col] = 1.0
     return out  # type: ignore[no-any-return]
@@ -131,8 +132,8 @@ def global_view(data: np.ndarray, visited: np.ndarray, names: tuple[str, ...], s
 
 def mark_visited(visited: np.ndarray, spec: GridSpec, pose: Pose2D, radius_cells: int = 1) -> None:
     """Set the cells within ``radius_cells`` (a square) of ``pose`` in the bool grid (in place)."""
-    c = int((pose.x_m - spec.origin_x_m) / spec.resolution_m)
-    r = int((pose.y_m - spec.origin_y_m) / spec.resolution_m)
+    rows, cols = world_to_cell(spec, np.array([pose.x_m]), np.array([pose.y_m]))
+    r, c = int(rows[0]), int(cols[0])
     r0, r1 = max(r - radius_cells, 0), min(r + radius_cells + 1, spec.ny)
     c0, c1 = max(c - radius_cells, 0), min(c + radius_cells + 1, spec.nx)
     if r1 > r0 and c1 > c0:
