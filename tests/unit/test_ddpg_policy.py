@@ -89,6 +89,7 @@ def test_train_cli_runs_through_compose(tmp_path: Path) -> None:
             "agent.train.total_env_steps=100", "agent.train.learning_starts=20",
             "agent.train.progress=false", "agent.train.buffer_size=1000",
             "agent.train.ddpg.net.hidden=32", f"agent.train.ship_dir={tmp_path / 'ship'}",
+            "agent.train.validation=[]",   # no ../shared/data needed (a clone anywhere)
         ]
         cfg = compose("train", overrides=overrides)
     summary = run(cfg)
