@@ -19,7 +19,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from eeslam.env.map_layers import mark_visited
+from eeslam.env.map_layers import LayerBits, mark_visited
 from eeslam.env.observation import ObsConfig, build_observation, observation_space
 from eeslam.env.reward_base import CompletenessGainReward, RewardContext, RewardFn
 from eeslam.errors import EeslamInputError
@@ -146,6 +146,7 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._obs: dict[str, np.ndarray] = {}
         self._completeness = 0.0
         self._visited: np.ndarray | None = None     # the "visited" map layer (world grid)
+        self._layers = LayerBits()                  # the map layers, updated where they change
         self._phase_exploit = False                 # the "phase" extra (sticky per episode)
 
     # -- helpers -----------------------------------------------------------------------------
@@ -186,7 +187,7 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._obs = build_observation(scan.ranges_m, self.sim_cfg.range_max_m, self._prev_action,
                                       self.slam.occupancy(), self.slam.pose, cfg,
                                       scan.too_close, visited, self._completeness,
-                                      float(self._phase_exploit))
+                                      float(self._phase_exploit), self._layers)
         return self._obs
 
     def _info(self, st: SimStep, terms: dict[str, float]) -> dict[str, Any]:
@@ -235,6 +236,7 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._phase_exploit = False
         if self._visited is not None:
             self._visited[:] = False
+        self._layers.reset()
         self._path_xy = [(st.pose_true.x_m, st.pose_true.y_m)]
         if self.render_mode == "human":
             self.render()

@@ -9,7 +9,9 @@ set (``k = ceil(crop_res / res)``, from the crop cell's lower corner), so a one-
 never averaged or sampled away; outside the map every layer reads 0. The global view is the
 whole map max-pooled to ``g × g`` square blocks (the same metres per block on both axes) plus
 a layer that marks the robot's block, as Active Neural SLAM feeds its global policy. Compiled
-with numba: one pass over the crop, one over the map.
+with numba: the layers of every map cell are one bit grid (:func:`layer_bits`), which the env
+keeps in step with its map by recomputing only the cells a scan changed (:class:`LayerBits`);
+then one pass over the crop and one over the grid.
 """
 
 from __future__ import annotations
@@ -56,6 +58,71 @@ def _bits(data, visited, row, col):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
+def _bits_region(data, visited, out, r0, r1, c0, c1):  # type: ignore[no-untyped-def]
+    """``out[r, c] = _bits(...)`` for rows ``r0 <= r < r1`` and columns ``c0 <= c < c1``."""
+    for r in range(r0, r1):
+        for q in range(c0, c1):
+            out[r, q] = _bits(data, visited, r, q)
+
+
+@njit(cache=True)
+def _sync_changes(data, visited, prev, prev_visited):  # type: ignore[no-untyped-def]
+    """Bounding box ``(r0, r1, c0, c1)`` (half-open; empty: ``r0 >= r1``) of the cells where
+    ``data`` or ``visited`` differ from the stored copies, which are brought up to date."""
+    ny, nx = data.shape
+    r0, r1, c0, c1 = ny, 0, nx, 0
+    for r in range(ny):
+        for q in range(nx):
+            if data[r, q] != prev[r, q] or visited[r, q] != prev_visited[r, q]:
+                prev[r, q] = data[r, q]
+                prev_visited[r, q] = visited[r, q]
+                r0, r1 = min(r0, r), max(r1, r + 1)
+                c0, c1 = min(c0, q), max(c1, q + 1)
+    return r0, r1, c0, c1
+
+
+def layer_bits(data: np.ndarray, visited: np.ndarray) -> np.ndarray:
+    """``(ny, nx)`` uint8: bit ``l`` of a cell is set when it is in layer ``l`` of
+    :data:`LAYERS` (``data`` a ROS grid -1/0/100, ``visited`` the bool path grid)."""
+    d = np.ascontiguousarray(data, dtype=np.int8)
+    out = np.empty(d.shape, dtype=np.uint8)
+    _bits_region(d, np.ascontiguousarray(visited, dtype=np.bool_), out, 0, d.shape[0], 0,
+                 d.shape[1])
+    return out
+
+
+class LayerBits:
+    """:func:`layer_bits` kept in step with a map that changes a little per scan (the env's
+    state): each :meth:`update` finds the box of cells that changed since the last one and
+    recomputes the bits there and one cell around it (a cell's frontier bit depends on its
+    four neighbours), so the result always equals ``layer_bits(data, visited)`` while a scan
+    that touches only the cells near the robot costs only those cells."""
+
+    def __init__(self) -> None:
+        self._data: np.ndarray | None = None
+        self._visited: np.ndarray | None = None
+        self._bits: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self._data = self._visited = self._bits = None
+
+    def update(self, data: np.ndarray, visited: np.ndarray) -> np.ndarray:
+        """The bits grid of ``data`` / ``visited`` (owned by this object: do not modify)."""
+        d = np.ascontiguousarray(data, dtype=np.int8)
+        v = np.ascontiguousarray(visited, dtype=np.bool_)
+        if self._bits is None or self._data is None or self._visited is None \
+                or self._bits.shape != d.shape:
+            self._data, self._visited, self._bits = d.copy(), v.copy(), layer_bits(d, v)
+            return self._bits
+        r0, r1, c0, c1 = _sync_changes(d, v, self._data, self._visited)
+        if r0 < r1:
+            ny, nx = d.shape
+            _bits_region(d, v, self._bits, max(r0 - 1, 0), min(r1 + 1, ny), max(c0 - 1, 0),
+                         min(c1 + 1, nx))
+        return self._bits
+
+
+@njit(cache=True)
 def _expand(bits, ids, out, i, j):  # type: ignore[no-untyped-def]
     for li in range(ids.shape[0]):
         if bits & (1 << ids[li]):
@@ -63,8 +130,8 @@ def _expand(bits, ids, out, i, j):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _crop_layers(data, visited, ids, origin_x, origin_y, res, x, y, yaw, cells, crop_res):  # type: ignore[no-untyped-def]
-    ny, nx = data.shape
+def _crop_layers(bits_grid, ids, origin_x, origin_y, res, x, y, yaw, cells, crop_res):  # type: ignore[no-untyped-def]
+    ny, nx = bits_grid.shape
     out = np.zeros((ids.shape[0], cells, cells), dtype=np.float32)
     step = crop_res / res                       # crop cell side in map cells
     k = max(1, int(math.ceil(step - 1e-9)))
@@ -81,18 +148,18 @@ def _crop_layers(data, visited, ids, origin_x, origin_y, res, x, y, yaw, cells, 
             bits = 0
             for r in range(max(row0, 0), min(row0 + k, ny)):
                 for q in range(max(col0, 0), min(col0 + k, nx)):
-                    bits |= _bits(data, visited, r, q)
+                    bits |= bits_grid[r, q]
             _expand(bits, ids, out, i, j)
     return out
 
 
 @njit(cache=True)
-def _pool_layers(data, visited, ids, b, g):  # type: ignore[no-untyped-def]
-    ny, nx = data.shape
+def _pool_layers(bits_grid, ids, b, g):  # type: ignore[no-untyped-def]
+    ny, nx = bits_grid.shape
     acc = np.zeros((g, g), dtype=np.int64)
     for r in range(ny):
         for q in range(nx):
-            acc[r // b, q // b] |= _bits(data, visited, r, q)
+            acc[r // b, q // b] |= bits_grid[r, q]
     out = np.zeros((ids.shape[0] + 1, g, g), dtype=np.float32)
     for i in range(g):
         for j in range(g):
@@ -100,29 +167,27 @@ def _pool_layers(data, visited, ids, b, g):  # type: ignore[no-untyped-def]
     return out
 
 
-def crop_layers(data: np.ndarray, visited: np.ndarray, names: tuple[str, ...], spec: GridSpec,
-                pose: Pose2D, cells: int, crop_res_m: float) -> np.ndarray:
+def crop_layers(bits: np.ndarray, names: tuple[str, ...], spec: GridSpec, pose: Pose2D,
+                cells: int, crop_res_m: float) -> np.ndarray:
     """Robot-centred, heading-aligned crops ``(L, cells, cells)`` float32 of the layers
-    ``names`` of a ROS grid ``data`` (and the bool grid ``visited``, same shape).
+    ``names`` of a map's :func:`layer_bits` grid ``bits``.
 
     Element ``[l, i, j]`` is centred on the point ``x_fwd = (i + 0.5 - C/2) res``, ``y_left =
     (j + 0.5 - C/2) res`` of ``pose`` (the layout of the single-channel crop).
     """
     return _crop_layers(  # type: ignore[no-any-return]
-        np.ascontiguousarray(data, dtype=np.int8), np.ascontiguousarray(visited, dtype=np.bool_),
-        layer_ids(names), float(spec.origin_x_m), float(spec.origin_y_m),
-        float(spec.resolution_m), float(pose.x_m), float(pose.y_m), float(pose.yaw_rad),
-        int(cells), float(crop_res_m))
+        np.ascontiguousarray(bits, dtype=np.uint8), layer_ids(names), float(spec.origin_x_m),
+        float(spec.origin_y_m), float(spec.resolution_m), float(pose.x_m), float(pose.y_m),
+        float(pose.yaw_rad), int(cells), float(crop_res_m))
 
 
-def global_view(data: np.ndarray, visited: np.ndarray, names: tuple[str, ...], spec: GridSpec,
-                pose: Pose2D, g: int) -> np.ndarray:
-    """``(L + 1, g, g)`` float32: each layer max-pooled over square blocks of
-    ``ceil(max(nx, ny) / g)`` cells (blocks beyond the map read 0), then a layer that is 1 in the
-    robot's block. Row = y, column = x (world-aligned)."""
+def global_view(bits: np.ndarray, names: tuple[str, ...], spec: GridSpec, pose: Pose2D,
+                g: int) -> np.ndarray:
+    """``(L + 1, g, g)`` float32: each layer of a :func:`layer_bits` grid max-pooled over square
+    blocks of ``ceil(max(nx, ny) / g)`` cells (blocks beyond the map read 0), then a layer that
+    is 1 in the robot's block. Row = y, column = x (world-aligned)."""
     b = max(1, int(math.ceil(max(spec.nx, spec.ny) / g)))
-    out = _pool_layers(np.ascontiguousarray(data, dtype=np.int8),
-                       np.ascontiguousarray(visited, dtype=np.bool_), layer_ids(names), b, int(g))
+    out = _pool_layers(np.ascontiguousarray(bits, dtype=np.uint8), layer_ids(names), b, int(g))
     row, col = (int(i[0]) // b for i in world_to_cell(spec, np.array([pose.x_m]),
                                                       np.array([pose.y_m])))
     if 0 <= row < g and 0 <= col < g:

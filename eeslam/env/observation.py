@@ -21,12 +21,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from gymnasium import spaces
 from numba import njit
 
 from eeslam.types import GridSpec, OccupancyGrid, Pose2D
+
+if TYPE_CHECKING:
+    from eeslam.env.map_layers import LayerBits
 
 
 @dataclass(frozen=True)
@@ -160,12 +164,14 @@ def build_observation(
     visited: np.ndarray | None = None,
     completeness: float = 0.0,
     phase: float = 0.0,
+    layers: LayerBits | None = None,
 ) -> dict[str, np.ndarray]:
     """Assemble the observation dict (see module docstring); ``too_close`` is the scan's mask
     of beams nearer than the minimum range (used when ``cfg.too_close == "blocked"``),
     ``visited`` the bool grid of the path so far (the ``"visited"`` layer), ``completeness`` and
-    ``phase`` the ``"extras"``."""
-    from eeslam.env.map_layers import crop_layers, global_view
+    ``phase`` the ``"extras"``; ``layers`` the caller's incremental layer grid (the env's; the
+    same observation as without it, computed from the cells that changed)."""
+    from eeslam.env.map_layers import crop_layers, global_view, layer_bits
 
     blocked = too_close if cfg.too_close == "blocked" else None
     out = {
@@ -177,11 +183,13 @@ def build_observation(
                               cfg.map_crop_resolution_m, cfg.unknown_value)
     else:
         seen = visited if visited is not None else np.zeros(occupancy.data.shape, dtype=bool)
-        out["map"] = crop_layers(occupancy.data, seen, cfg.map_channels, occupancy.spec,
-                                 pose_est, cfg.map_crop_cells, cfg.map_crop_resolution_m)
+        bits = layers.update(occupancy.data, seen) if layers is not None else layer_bits(
+            occupancy.data, seen)
+        out["map"] = crop_layers(bits, cfg.map_channels, occupancy.spec, pose_est,
+                                 cfg.map_crop_cells, cfg.map_crop_resolution_m)
         if cfg.global_cells:
-            out["global_map"] = global_view(occupancy.data, seen, cfg.map_channels,
-                                            occupancy.spec, pose_est, cfg.global_cells)
+            out["global_map"] = global_view(bits, cfg.map_channels, occupancy.spec, pose_est,
+                                            cfg.global_cells)
     if cfg.extras:
         vals = {"completeness": completeness, "phase": phase}
         out["extras"] = np.array([vals[e] for e in cfg.extras], dtype=np.float32)

@@ -10,7 +10,7 @@ import pytest
 import torch
 
 from eeslam.env.active_slam_env import ActiveSlamEnv
-from eeslam.env.map_layers import crop_layers, global_view
+from eeslam.env.map_layers import LayerBits, crop_layers, global_view, layer_bits
 from eeslam.env.observation import ObsConfig
 from eeslam.sim.testing import box_room_world
 from eeslam.types import GridSpec, Pose2D
@@ -27,7 +27,8 @@ def test_layers_frontier_and_a_one_cell_wall_survive_the_crop() -> None:
     visited = np.zeros(spec.shape, dtype=bool)
     visited[10, 10] = True
     names = ("free", "occupied", "unknown", "frontier", "visited")
-    exact = global_view(data, visited, names, spec, Pose2D(0.5, 0.5, 0.0), 100)  # 1-cell blocks
+    bits = layer_bits(data, visited)
+    exact = global_view(bits, names, spec, Pose2D(0.5, 0.5, 0.0), 100)  # 1-cell blocks
     np.testing.assert_array_equal(exact[0], data == 0)
     np.testing.assert_array_equal(exact[1], data == 100)
     np.testing.assert_array_equal(exact[2], data == -1)
@@ -35,21 +36,45 @@ def test_layers_frontier_and_a_one_cell_wall_survive_the_crop() -> None:
     assert exact[4].sum() == 1 and exact[4][10, 10] == 1.0
     assert exact[5][10, 10] == 1.0                             # the robot's block
     pose = Pose2D(1.25, 2.5, 0.0)            # facing +x, the wall (x = 1.5 m) 0.25 m ahead
-    crop = crop_layers(data, visited, ("occupied",), spec, pose, 32, 0.1)   # 0.1 m over 0.05 m
+    crop = crop_layers(bits, ("occupied",), spec, pose, 32, 0.1)   # 0.1 m over 0.05 m
     # row i is x_fwd = (i + 0.5 - 16) 0.1 m, column j y_left: the 1 m wall is row 18, 10 cells
     assert crop.shape == (1, 32, 32)
     assert crop[0, 18, 11:21].all() and crop[0].sum() == 10
-    left = crop_layers(data, visited, ("occupied",), spec, Pose2D(1.25, 2.5, np.pi / 2), 32, 0.1)
+    left = crop_layers(bits, ("occupied",), spec, Pose2D(1.25, 2.5, np.pi / 2), 32, 0.1)
     assert left[0, 11:21, 13].all() and left[0].sum() == 10    # facing +y: 0.25 m to the right
-    far = crop_layers(data, visited, names, spec, Pose2D(-5.0, -5.0, 0.0), 32, 0.1)
+    far = crop_layers(bits, names, spec, Pose2D(-5.0, -5.0, 0.0), 32, 0.1)
     assert not far.any()                     # outside the map every layer reads 0
+
+
+def test_the_incremental_layer_grid_equals_a_full_recompute_after_every_change() -> None:
+    rng = np.random.default_rng(0)
+    data = np.full((60, 80), -1, dtype=np.int8)
+    visited = np.zeros(data.shape, dtype=bool)
+    cache = LayerBits()
+    for step in range(40):
+        if step == 25:                       # a global change (a loop closure re-renders all)
+            data = rng.choice(np.array([-1, 0, 100], np.int8), size=data.shape)
+        else:                                # a scan: a small patch changes
+            r, c = rng.integers(0, 55), rng.integers(0, 75)
+            data[r:r + 5, c:c + 5] = rng.choice(np.array([-1, 0, 100], np.int8), size=(5, 5))
+            visited[rng.integers(0, 60), rng.integers(0, 80)] = True
+        np.testing.assert_array_equal(cache.update(data, visited), layer_bits(data, visited))
+    bigger = np.zeros((70, 90), dtype=np.int8)  # a new world: another shape
+    np.testing.assert_array_equal(cache.update(bigger, np.zeros(bigger.shape, bool)),
+                                  layer_bits(bigger, np.zeros(bigger.shape, bool)))
+    frontier = np.zeros((3, 3), dtype=np.int8)  # one cell turning unknown flips its neighbours
+    cache.reset()
+    cache.update(frontier, np.zeros((3, 3), bool))
+    frontier[1, 1] = -1
+    got = cache.update(frontier, np.zeros((3, 3), bool))
+    assert got[0, 1] & 8 and got[1, 0] & 8 and not got[0, 0] & 8
 
 
 def test_global_view_pools_to_square_blocks_and_marks_the_robot() -> None:
     spec = GridSpec(0.05, 0.0, 0.0, 120, 60)          # 6 m x 3 m
     data = np.zeros((60, 120), dtype=np.int8)
     data[59, 119] = 100
-    view = global_view(data, np.zeros(data.shape, bool), ("occupied",), spec,
+    view = global_view(layer_bits(data, np.zeros(data.shape, bool)), ("occupied",), spec,
                        Pose2D(0.1, 0.1, 0.0), 8)
     assert view.shape == (2, 8, 8)
     assert view[0].sum() == 1 and view[0, 59 // 15, 119 // 15] == 1.0   # blocks of 15 cells
