@@ -86,6 +86,7 @@ def test_train_cli_runs_through_compose(tmp_path: Path) -> None:
     with initialize_config_dir(config_dir=str(REPO_ROOT / "eeslam" / "conf"), version_base="1.3"):
         overrides = [
             "env=env1", f"run_dir={tmp_path / 'run'}", "agent.train.num_envs=2",
+            "agent.train.updates_per_env_step=0.25",
             "agent.train.total_env_steps=100", "agent.train.learning_starts=20",
             "agent.train.progress=false", "agent.train.buffer_size=1000",
             "agent.train.ddpg.net.hidden=32", f"agent.train.ship_dir={tmp_path / 'ship'}",

@@ -24,8 +24,9 @@ obs:                           # the observation the network was trained on (Eq.
   phase_threshold: 0.95        # the "phase" extra turns 1 at this completeness
 train:                         # shared knobs: eeslam.training.knobs.TrainKnobs
   total_env_steps: 6000000     # Table 2: T = 6e6 time steps
-  num_envs: 4                  # BatchActiveSlamEnv copies stepped together
-  updates_per_env_step: 0.25   # update-to-data ratio (one critic update per vector step of 4)
+  num_envs: 16                 # BatchActiveSlamEnv copies stepped together
+  updates_per_env_step: 0.0625 # update-to-data ratio: one update per vector step of 16, so that
+                               # T = 6e6 fits 85 min (3.75e5 updates; docs/ASSUMPTIONS.md, issue #16)
   learning_starts: 2000        # env steps of uniform random actions first
   checkpoint_every_steps: 100000  # exact-resume checkpoint (holds the replay, ~1.75 GB / 1e6)
   eval_every_steps: 200000     # deterministic validation on validation_worlds (conf/train.yaml)
@@ -44,7 +45,7 @@ train:                         # shared knobs: eeslam.training.knobs.TrainKnobs
   progress: true
   resume: true                 # continue from <run dir>/checkpoint.pt when it exists
   ship_dir: null               # copy policy.pt, config, logs and curves here at the end
-  collector: inline             # inline | worker (envs stepped in a forked process beside the learner)
+  collector: worker            # inline | worker (envs stepped in a forked process beside the learner)
   device: auto
   validation: ${oc.select:validation_worlds,[]}  # conf/train.yaml
   eval_max_steps: 3000
