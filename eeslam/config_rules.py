@@ -59,6 +59,8 @@ ENV_RULES: tuple[Rule, ...] = (
     _nonneg("env.start_clearance_m", 10.0),
     _count("env.seed", 0, 2**63 - 1),
     _count("env.occupied_min_value", 1, 100),
+    _pos("env.calibration.mc_view_range_m", 100.0),
+    Rule("env.calibration.mc_target_coverage", "float", 0.0, 1.0, open_low=True),
 )
 
 SIM_RULES: tuple[Rule, ...] = (
@@ -149,6 +151,8 @@ AGENT_RULES: tuple[Rule, ...] = (
     _count("agent.obs.global_cells", 0, 1024),
     Rule("agent.obs.phase_threshold", "float", 0.0, 1.0, open_low=True),
     _nonneg("agent.localiser.prior_cost_m2", 1.0),
+    _pos("agent.coverage.view_range_m", 100.0),
+    Rule("agent.coverage.target_coverage", "float", 0.0, 1.0, open_low=True),
     _prob("agent.train.worlds.fixed_share", closed=True),
     _count("agent.train.ddpg.batch_size", 1, 10**7), _count("agent.train.d3qn.batch_size", 1,
                                                              10**7),

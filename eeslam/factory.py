@@ -33,6 +33,9 @@ log = logging.getLogger(__name__)
 DEFAULT_ENV_CLASS = "eeslam.env.active_slam_env.ActiveSlamEnv"
 #: Keys dropped from every node before it is instantiated.
 META_KEYS: tuple[str, ...] = ("name", "method")
+#: Extra keys dropped from the env node: ``calibration`` holds per-world values that other groups
+#: read by interpolation (``conf/agent/mc.yaml``), not arguments of the world's builder.
+ENV_EXTRA_KEYS: tuple[str, ...] = ("calibration",)
 #: Extra keys dropped from the agent node (training-only or environment-side settings).
 AGENT_EXTRA_KEYS: tuple[str, ...] = ("trainer", "algorithm", "train", "obs", "checkpoint_meta")
 
@@ -84,12 +87,12 @@ def _instantiate(node: Any, group: str, drop: Iterable[str] = META_KEYS, **kwarg
 
 
 def build_world(env_cfg: Any) -> World:
-    """Instantiate the world of ``cfg.env`` (its ``name`` key is dropped); a world no run can
-    mean anything in (a 1 x 1 map, a 1e6 m cell) is refused
+    """Instantiate the world of ``cfg.env`` (its ``name`` and ``calibration`` keys are dropped);
+    a world no run can mean anything in (a 1 x 1 map, a 1e6 m cell) is refused
     (:func:`eeslam.config_rules.check_world`)."""
     from eeslam.config_rules import check_world
 
-    world = _instantiate(env_cfg, "env")
+    world = _instantiate(env_cfg, "env", META_KEYS + ENV_EXTRA_KEYS)
     if not isinstance(world, World):
         raise EeslamInputError(None, "env._target_", f"did not build a World: {type(world)}")
     check_world(world)

@@ -63,11 +63,11 @@ def test_mc_single_fast_lap_completes_env1() -> None:
 
 
 @pytest.mark.slow
-def test_mc_default_two_laps_at_constant_speed_env1() -> None:
+def test_mc_default_lap_at_constant_speed_env1() -> None:
     rec, vmax = _episode("mc")
     assert rec.termination == "route_done"  # type: ignore[attr-defined]
     assert rec.steps[-1].completeness >= 0.95  # type: ignore[attr-defined]
-    assert vmax == pytest.approx(0.1 / 0.22, rel=1e-5)  # constant 0.1 m/s
+    assert vmax == pytest.approx(0.09 / 0.22, rel=1e-5)  # constant 0.09 m/s (conf/agent/mc.yaml)
 
 
 def test_fd_stops_when_the_only_frontier_is_behind_a_narrow_door() -> None:

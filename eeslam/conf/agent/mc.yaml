@@ -1,7 +1,8 @@
 # MC: scripted manual control (baselines.mc.policy.ManualControlPolicy; docs/ASSUMPTIONS.md "Baselines").
 # Plans a coverage route from the ground-truth plan and drives it n_laps times at a constant speed.
 # Defaults from the paper's own operator (Table 4: 0.109 / 0.097 / 0.066 m/s, mean 0.09 m/s;
-# 1.14 / 0.50 / 0.72 m of path per m^2): one closed lap (docs/ASSUMPTIONS.md "MC: speed and laps").
+# 1.14 / 0.50 / 0.72 m of path per m^2): one closed lap (docs/ASSUMPTIONS.md "MC: speed and laps"),
+# its length per world set by the world's coverage calibration (conf/env/envK.yaml).
 _target_: baselines.mc.policy.ManualControlPolicy
 name: mc
 method: MC
@@ -13,11 +14,14 @@ costmap:
   cost_scaling: 6.0
   inflation_weight: 6.0
   unknown_cost: 1.0
-coverage:
-  view_range_m: 2.5            # every explorable cell within this of a viewpoint (lidar 3.5 m)
+coverage:                      # a world's `calibration:` block sets the two it names (conf/env/)
+  view_range_m: ${oc.select:env.calibration.mc_view_range_m,2.5}  # every explorable cell within
+                               # this of a viewpoint (lidar 3.5 m); smaller: more viewpoints, a
+                               # longer lap
   n_rays: 360
   candidate_spacing_m: 0.4
-  target_coverage: 0.995
+  target_coverage: ${oc.select:env.calibration.mc_target_coverage,0.995}  # share of explorable
+                               # cells the viewpoints must see; lower drops the costliest corners
   min_gain_cells: 4
   max_viewpoints: 200
   two_opt_rounds: 50

@@ -1,0 +1,77 @@
+"""MC's per-world coverage calibration: ``env.calibration`` sets ``agent.coverage`` (issue #18)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from baselines.mc.coverage import CoverageConfig
+from baselines.mc.policy import ManualControlPolicy
+from eeslam.config_rules import check_groups
+from eeslam.errors import EeslamInputError
+from eeslam.factory import build_policy, build_world
+from eeslam.paths import REPO_ROOT
+from eeslam.types import GridSpec, Pose2D
+from eeslam.world.base import World
+
+CONF = REPO_ROOT / "eeslam" / "conf"
+
+
+def _cfg(*overrides: str):  # type: ignore[no-untyped-def]
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        return compose("config", overrides=["method=MC", *overrides])
+
+
+@pytest.mark.parametrize("env", ["env1", "env2", "env3"])
+def test_a_paper_world_sets_mc_coverage_and_still_builds(env: str) -> None:
+    cfg = _cfg(f"env={env}")
+    policy = build_policy(cfg)
+    assert isinstance(policy, ManualControlPolicy)
+    assert policy.coverage_cfg.view_range_m == cfg.env.calibration.mc_view_range_m
+    assert policy.coverage_cfg.target_coverage == cfg.env.calibration.mc_target_coverage
+    assert build_world(cfg.env).name == env  # the calibration block is not a builder argument
+
+
+def test_worlds_without_calibration_keep_the_defaults_and_the_command_line_wins() -> None:
+    default = CoverageConfig()
+    plain = build_policy(_cfg("env=generated"))
+    assert isinstance(plain, ManualControlPolicy)
+    assert plain.coverage_cfg.view_range_m == default.view_range_m
+    assert plain.coverage_cfg.target_coverage == default.target_coverage
+    pinned = build_policy(_cfg("env=env3", "agent.coverage.view_range_m=3.0"))
+    assert isinstance(pinned, ManualControlPolicy)
+    assert pinned.coverage_cfg.view_range_m == 3.0
+
+
+def _hall() -> World:
+    """An empty 6 x 2 m hall, start at its west end."""
+    spec = GridSpec(0.05, 0.0, 0.0, 124, 44)
+    occ = np.zeros(spec.shape, dtype=bool)
+    occ[:2, :] = occ[-2:, :] = occ[:, :2] = occ[:, -2:] = True
+    return World("hall", spec, occ, Pose2D(0.5, 1.1, 0.0), 12.0, None, "test:hall")
+
+
+def _lap_m(**coverage: float) -> float:
+    mc = ManualControlPolicy(coverage=coverage)
+    mc.reset(_hall(), np.random.default_rng(0))
+    return float(np.hypot(*np.diff(mc.route_xy_m, axis=0).T).sum())
+
+
+def test_the_route_length_follows_the_calibration_values() -> None:
+    # a shorter view range needs more viewpoints: a longer lap (Env-3's calibration)
+    assert _lap_m(view_range_m=1.0) > _lap_m(view_range_m=2.0) > _lap_m(view_range_m=3.5)
+    # a lower coverage target leaves the costliest corners out: a shorter lap (Env-2's)
+    assert _lap_m(view_range_m=1.0, target_coverage=0.9) < _lap_m(view_range_m=1.0)
+
+
+@pytest.mark.parametrize("override,key", [
+    ("env.calibration.mc_target_coverage=1.5", "env.calibration.mc_target_coverage"),
+    ("env.calibration.mc_view_range_m=0", "env.calibration.mc_view_range_m"),
+    ("agent.coverage.view_range_m=-1", "agent.coverage.view_range_m"),
+    ("agent.coverage.target_coverage=0", "agent.coverage.target_coverage"),
+])
+def test_calibration_values_out_of_range_are_refused(override: str, key: str) -> None:
+    with pytest.raises(EeslamInputError) as err:
+        check_groups(_cfg("env=env2", override))
+    assert err.value.field == key
