@@ -25,7 +25,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from eeslam.errors import EeslamInputError
 from eeslam.policy import Policy
-from eeslam.world.base import World
+from eeslam.world.base import ENV_NODE_EXTRA_KEYS, World
 
 log = logging.getLogger(__name__)
 
@@ -33,9 +33,6 @@ log = logging.getLogger(__name__)
 DEFAULT_ENV_CLASS = "eeslam.env.active_slam_env.ActiveSlamEnv"
 #: Keys dropped from every node before it is instantiated.
 META_KEYS: tuple[str, ...] = ("name", "method")
-#: Extra keys dropped from the env node: ``calibration`` holds per-world values that other groups
-#: read by interpolation (``conf/agent/mc.yaml``), not arguments of the world's builder.
-ENV_EXTRA_KEYS: tuple[str, ...] = ("calibration",)
 #: Extra keys dropped from the agent node (training-only or environment-side settings).
 AGENT_EXTRA_KEYS: tuple[str, ...] = ("trainer", "algorithm", "train", "obs", "checkpoint_meta")
 
@@ -92,7 +89,7 @@ def build_world(env_cfg: Any) -> World:
     (:func:`eeslam.config_rules.check_world`)."""
     from eeslam.config_rules import check_world
 
-    world = _instantiate(env_cfg, "env", META_KEYS + ENV_EXTRA_KEYS)
+    world = _instantiate(env_cfg, "env", META_KEYS + ENV_NODE_EXTRA_KEYS)
     if not isinstance(world, World):
         raise EeslamInputError(None, "env._target_", f"did not build a World: {type(world)}")
     check_world(world)

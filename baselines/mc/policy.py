@@ -7,8 +7,10 @@ enhance the mapping accuracy through closed-loop detection". We script that oper
 viewpoint, viewpoints in a 2-opt tour, joined by A* on the inflated map), then drives the route
 ``n_laps`` times at a constant ``speed_m_s`` (defaults: one closed lap at 0.09 m/s, the paper's
 operator's mean speed; docs/ASSUMPTIONS.md "MC: speed and laps") with pure pursuit, and stops
-with ``stop_reason="route_done"``. No route is hand-written:
-any :class:`~eeslam.world.base.World` works. The phase stays ``"explore"`` throughout.
+with ``stop_reason="route_done"``. In the paper's worlds the view range and coverage target come
+from the world's ``calibration`` block (``conf/env/envK.yaml``, declared calibration to Table 4).
+No route is hand-written: any :class:`~eeslam.world.base.World` works. The phase stays
+``"explore"`` throughout.
 
 The operator steers by where the robot really is in the building, not by the SLAM estimate
 (``localisation="known_map"``, :mod:`baselines.mc.localiser`); ``localisation="slam"`` follows

@@ -16,7 +16,7 @@ from typing import Any
 from eeslam.env.active_slam_env import ActiveSlamEnv
 from eeslam.errors import EeslamInputError
 from eeslam.paths import CONF_DIR
-from eeslam.world.base import World
+from eeslam.world.base import ENV_NODE_EXTRA_KEYS, World
 
 #: The config group (folder of ``conf/``) of each keyword.
 GROUPS = {"world": "env", "sim": "sim", "slam": "slam", "reward": "reward"}
@@ -30,7 +30,7 @@ def known_names(group: str) -> list[str]:
 
 def build_named(keyword: str, value: Any) -> Any:
     """``value`` itself unless it is a string naming a config of ``keyword``'s group, which is
-    then instantiated (``name``/``method`` keys dropped)."""
+    then instantiated (``name``/``method`` keys dropped, and an env node's ``calibration``)."""
     if not isinstance(value, str):
         return value
     group = GROUPS[keyword]
@@ -48,7 +48,7 @@ def build_named(keyword: str, value: Any) -> Any:
 
     node = OmegaConf.to_container(OmegaConf.load(path), resolve=True)
     assert isinstance(node, dict)
-    for key in _META:
+    for key in _META + (ENV_NODE_EXTRA_KEYS if group == "env" else ()):
         node.pop(key, None)
     return instantiate(node, _convert_="all")
 

@@ -8,6 +8,11 @@ import numpy as np
 
 from eeslam.types import GridSpec, Pose2D
 
+#: Keys of a ``conf/env`` node that are no arguments of its builder: ``calibration`` holds per-world
+#: values that other groups read by interpolation (``conf/agent/mc.yaml``). Every place that
+#: instantiates an env node drops them.
+ENV_NODE_EXTRA_KEYS: tuple[str, ...] = ("calibration",)
+
 
 @dataclass(frozen=True)
 class World:

@@ -9,6 +9,7 @@ from hydra import compose, initialize_config_dir
 from baselines.mc.coverage import CoverageConfig
 from baselines.mc.policy import ManualControlPolicy
 from eeslam.config_rules import check_groups
+from eeslam.env.named import build_named
 from eeslam.errors import EeslamInputError
 from eeslam.factory import build_policy, build_world
 from eeslam.paths import REPO_ROOT
@@ -31,6 +32,7 @@ def test_a_paper_world_sets_mc_coverage_and_still_builds(env: str) -> None:
     assert policy.coverage_cfg.view_range_m == cfg.env.calibration.mc_view_range_m
     assert policy.coverage_cfg.target_coverage == cfg.env.calibration.mc_target_coverage
     assert build_world(cfg.env).name == env  # the calibration block is not a builder argument
+    assert build_named("world", env).name == env  # nor through gymnasium.make(world=...)
 
 
 def test_worlds_without_calibration_keep_the_defaults_and_the_command_line_wins() -> None:
