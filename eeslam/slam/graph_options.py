@@ -35,7 +35,7 @@ class SubmapOptions:
     resolution_m: float = 0.05
     scans_per_submap: int = 20  #: two active submaps overlap by half
     hit_probability: float = 0.7  #: Cartographer 0.55/0.49 (see docs/ASSUMPTIONS.md)
-    miss_probability: float = 0.4
+    miss_probability: float = 0.45  #: issue #19 third pass (docs/ASSUMPTIONS.md)
     min_probability: float = 0.12
     max_probability: float = 0.97
 
@@ -112,12 +112,12 @@ class LoopSearchOptions:
     max_searches_per_node: int = 3  #: ours: at most this many submaps, oldest first (0: all)
     max_distance_m: float = 10.0  #: search submaps within min(this, fraction × sensor range)
     max_distance_range_fraction: float = 0.5
-    linear_search_window_m: float = 5.0
-    angular_search_window_deg: float = 30.0
+    linear_search_window_m: float = 3.0  #: Cartographer 7 m; see docs/ASSUMPTIONS.md
+    angular_search_window_deg: float = 15.0  #: Cartographer 30°; see docs/ASSUMPTIONS.md
     window_sigmas: float = 0.0  #: > 0: window = this many pose σ, clipped to [min, max]
     min_linear_window_m: float = 0.3
     min_angular_window_deg: float = 5.0
-    min_score: float = 0.55
+    min_score: float = 0.6
     min_node_gap: int = 0  #: skip submaps whose last node is this recent (0: search all)
     min_overlap: float = 0.0  #: > 0: search only if this fraction of points is in known cells
     levels: int = 7  #: branch-and-bound depth (precomputed once per finished submap)
@@ -146,7 +146,7 @@ class SolverOptions:
     optimise_every_n_nodes: int = 90  #: ``POSE_GRAPH.optimize_every_n_nodes``
     min_nodes_between_solves: int = 0  #: > 0: also solve this many nodes after a loop closure
     local_sigmas: tuple[float, float, float] = (0.02, 0.02, 0.01)  #: m, m, rad
-    loop_sigmas: tuple[float, float, float] = (0.05, 0.05, 0.02)
+    loop_sigmas: tuple[float, float, float] = (0.01, 0.01, 0.005)  #: stiffer than local
     robust_loss: str = "huber"
     robust_k: float = 1.345
 

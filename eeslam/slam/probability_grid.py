@@ -15,6 +15,8 @@ import numpy as np
 
 from eeslam.slam.grid_update import logit, scan_cells, update_dense
 
+GROW_SLACK_M = 2.0  #: a grid that must grow grows this much further on that side (amortised)
+
 
 def insert_rays(lo: np.ndarray, stamp: np.ndarray, known: np.ndarray, sid: int,
                 origin_rc: np.ndarray, end_rc: np.ndarray, is_hit: np.ndarray, l_hit: float,
@@ -74,6 +76,11 @@ class ProbabilityGrid:
         pad_r1 = max(0, int(math.ceil((hi_xy[1] - self.origin_xy[1]) / res)) - ny)
         if pad_c0 == pad_r0 == pad_c1 == pad_r1 == 0:
             return
+        # grow past what this scan needs, so that a moving robot pads every few metres rather
+        # than at every scan (each pad copies the three arrays)
+        slack = int(math.ceil(GROW_SLACK_M / res))
+        pad_r0, pad_r1, pad_c0, pad_c1 = (p + slack if p > 0 else 0
+                                          for p in (pad_r0, pad_r1, pad_c0, pad_c1))
         pad = ((pad_r0, pad_r1), (pad_c0, pad_c1))
         self.log_odds = np.pad(self.log_odds, pad)
         self.stamp = np.pad(self.stamp, pad, constant_values=-1)

@@ -68,7 +68,7 @@ class ScanMatcherOptions:
     step_deg: float = 3.0
     step_per_m: float = 0.0
     step_deg_per_m: float = 0.0
-    refinements: int = 4  #: GMapping 5; 4 ends at 3 mm / 0.19°, finer than the proposal's
+    refinements: int = 3  #: GMapping 5; 3 ends at 6 mm / 0.38°, about the proposal's
     #: ±1 cell / ±0.5° samples around the mode (docs/ASSUMPTIONS.md, issue #19)
     min_score_fraction: float = 0.1  #: see docs/ASSUMPTIONS.md (issue #19): 0.3 rejects
     #: correct matches of scans that overlap the map only partly (sparse logs)

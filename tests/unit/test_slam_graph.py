@@ -68,7 +68,10 @@ def test_loop_closure_cuts_drift_on_simulated_loop() -> None:
     world, truth, deltas, scans = make_sequence(rng, yaw_bias_rad=0.006, step_m=0.15)
     # odometry-only local SLAM, every scan a node, every finished submap within 8 m searched
     # at every 3rd node (no retry scheduling), solved every 30 nodes and 5 after a closure:
-    # the loop-closure mechanics alone (the shipped sampling is tested on Intel and in the sim)
+    # the loop-closure mechanics alone (the shipped sampling is tested on Intel and in the sim);
+    # odometry-only drift reaches ~30 deg here, beyond the shipped 15 deg window, and bends the
+    # submaps themselves, so window and loop sigmas are the issue-#3 ones (docs/ASSUMPTIONS.md,
+    # issue #19 third pass: with the shipped ones it ends 0.34-1.48 m off)
     base = with_overrides(GraphSlamOptions(), {
         "real_time_csm.use_online_correlative_scan_matching": False,
         "refinement.iterations": 0, "submaps.scans_per_submap": 20,
@@ -76,7 +79,9 @@ def test_loop_closure_cuts_drift_on_simulated_loop() -> None:
         "loop_search.every_n_nodes": 3, "loop_search.sampling_ratio": 1.0,
         "loop_search.max_searches_per_node": 0, "loop_search.retry_after_m": 0.0,
         "solver.optimise_every_n_nodes": 30, "solver.min_nodes_between_solves": 5,
-        "loop_search.max_distance_m": 8.0, "loop_search.max_distance_range_fraction": 10.0})
+        "loop_search.max_distance_m": 8.0, "loop_search.max_distance_range_fraction": 10.0,
+        "loop_search.linear_search_window_m": 5.0, "loop_search.angular_search_window_deg": 30.0,
+        "solver.loop_sigmas": (0.05, 0.05, 0.02)})
     closed = GraphSlam(base)
     traces = _run(closed, world, truth, deltas, scans)
     open_ = GraphSlam(base, loop_search={"min_score": 2.0})  # no loop closure can pass

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from eeslam.geometry import se2_between
 from eeslam.slam.base import SlamInput
 from eeslam.slam.graph import GraphSlam
 from eeslam.slam.rbpf import RbpfSlam
@@ -58,9 +59,11 @@ def test_graph_motion_filter_tracks_every_scan_but_inserts_few() -> None:
     assert np.allclose(tr[:, 0], [s.stamp_s for s in scans])
     err = np.hypot(*(tr[:, 1:3] - truth[:, :2]).T)
     assert err.max() < 0.15
-    # the dropped scans moved the pose but not the map
+    # the dropped scans moved the pose but not the map: a scan half-way back to the last node
+    # (well within the filter, wherever the last node happens to lie)
     v = slam.map_version
-    slam.update(SlamInput(Pose2D(0.01, 0.0, 0.0), scans[-1], scans[-1].stamp_s + 0.1))
+    back = 0.5 * se2_between(slam.local.pose, slam.local.last_node_pose)
+    slam.update(SlamInput(Pose2D.from_array(back), scans[-1], scans[-1].stamp_s + 0.1))
     assert slam.map_version == v and len(slam.node_local) == n_nodes
     assert slam.trajectory().shape == (len(scans) + 1, 4)
 

@@ -11,7 +11,7 @@ submaps:
   resolution_m: 0.05
   scans_per_submap: 20          # scans in a finished submap (two active submaps overlap by half)
   hit_probability: 0.7          # Cartographer's 0.55/0.49 assume ~90 dense scans per submap;
-  miss_probability: 0.4         # sparse logs need cells decided within a few scans (ASSUMPTIONS)
+  miss_probability: 0.45        # sparse logs need cells decided within a few scans (ASSUMPTIONS)
   min_probability: 0.12
   max_probability: 0.97
 real_time_csm:                  # window = rest + per-metre/per-radian part of the odometry motion
@@ -53,12 +53,12 @@ loop_search:
   max_searches_per_node: 3      # ours: at most this many submaps per node, oldest first (0: all)
   max_distance_m: 10.0          # search submaps within min(this, fraction x sensor range)
   max_distance_range_fraction: 0.5   # Cartographer: 15 m for a 30 m range
-  linear_search_window_m: 5.0
-  angular_search_window_deg: 30.0
+  linear_search_window_m: 3.0   # Cartographer 7 m; 3 m / 15 deg: issue #19 third pass (ASSUMPTIONS)
+  angular_search_window_deg: 15.0  # Cartographer 30 deg; 30 admits false closures on sparse scans
   window_sigmas: 0.0            # >0: window = this many pose std devs, clipped to [min, max]
   min_linear_window_m: 0.3
   min_angular_window_deg: 5.0
-  min_score: 0.55
+  min_score: 0.6
   min_node_gap: 0               # skip submaps whose last node is this recent (0: search all)
   min_overlap: 0.0              # >0: search a submap only if this fraction of points lands in known cells
   levels: 7                     # branch-and-bound depth (pyramid built once per finished submap)
@@ -76,7 +76,7 @@ solver:
   optimise_every_n_nodes: 90    # POSE_GRAPH.optimize_every_n_nodes (Cartographer default)
   min_nodes_between_solves: 0   # >0: also solve this many nodes after a loop closure (0: Cartographer)
   local_sigmas: [0.02, 0.02, 0.01]   # m, m, rad: node-submap and node-node local constraints
-  loop_sigmas: [0.05, 0.05, 0.02]
+  loop_sigmas: [0.01, 0.01, 0.005]   # loop closures stiffer than local (Cartographer weights them above)
   robust_loss: huber
   robust_k: 1.345
 output:

@@ -27,7 +27,7 @@ scan_matcher:
   step_deg: 3.0
   step_per_m: 0.0               # >0: initial steps grow to this x odometry travel (then halved to the above)
   step_deg_per_m: 0.0
-  refinements: 4                # GMapping 5; finer than the proposal's +-1 cell / 0.5 deg samples is wasted
+  refinements: 3                # GMapping 5; the proposal samples +-1 cell / 0.5 deg around it (ASSUMPTIONS)
   min_score_fraction: 0.1       # scan match accepted when score > this x points (0.3 rejects
                                 # partial-overlap matches of sparse scans; ASSUMPTIONS #19)
 search_window:                  # lattice search on the best particle's map seeding the matcher
