@@ -13,8 +13,8 @@ GAMMA = 0.99
 
 
 def _run(tau: float, steps: int = 120) -> tuple[float, np.ndarray]:
-    env = ActiveSlamEnv(box_room_world(5.0, 4.0), reward=BeeReward(tau=tau, rho=tau, shaping_until=1.0),
-                        max_episode_steps=steps)
+    reward = BeeReward(tau=tau, rho=tau, shaping_until=1.0)
+    env = ActiveSlamEnv(box_room_world(5.0, 4.0), reward=reward, max_episode_steps=steps)
     env.reset(seed=3)
     act = wander_policy(env, np.random.default_rng(0))
     ret, disc, rows = 0.0, 1.0, []
