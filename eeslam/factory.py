@@ -25,7 +25,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from eeslam.errors import EeslamInputError
 from eeslam.policy import Policy
-from eeslam.world.base import ENV_NODE_EXTRA_KEYS, World
+from eeslam.world.base import ENV_NODE_EXTRA_KEYS, World, with_calibration
 
 log = logging.getLogger(__name__)
 
@@ -84,16 +84,16 @@ def _instantiate(node: Any, group: str, drop: Iterable[str] = META_KEYS, **kwarg
 
 
 def build_world(env_cfg: Any) -> World:
-    """Instantiate the world of ``cfg.env`` (its ``name`` and ``calibration`` keys are dropped);
-    a world no run can mean anything in (a 1 x 1 map, a 1e6 m cell) is refused
-    (:func:`eeslam.config_rules.check_world`)."""
+    """Instantiate the world of ``cfg.env`` (its ``name`` key is dropped, its ``calibration``
+    block goes to :attr:`World.calibration`); a world no run can mean anything in (a 1 x 1 map,
+    a 1e6 m cell) is refused (:func:`eeslam.config_rules.check_world`)."""
     from eeslam.config_rules import check_world
 
     world = _instantiate(env_cfg, "env", META_KEYS + ENV_NODE_EXTRA_KEYS)
     if not isinstance(world, World):
         raise EeslamInputError(None, "env._target_", f"did not build a World: {type(world)}")
     check_world(world)
-    return world
+    return with_calibration(world, env_cfg)
 
 
 def build_sim_config(cfg: DictConfig) -> Any:

@@ -7,8 +7,9 @@ enhance the mapping accuracy through closed-loop detection". We script that oper
 viewpoint, viewpoints in a 2-opt tour, joined by A* on the inflated map), then drives the route
 ``n_laps`` times at a constant ``speed_m_s`` (defaults: one closed lap at 0.09 m/s, the paper's
 operator's mean speed; docs/ASSUMPTIONS.md "MC: speed and laps") with pure pursuit, and stops
-with ``stop_reason="route_done"``. In the paper's worlds the view range and coverage target come
-from the world's ``calibration`` block (``conf/env/envK.yaml``, declared calibration to Table 4).
+with ``stop_reason="route_done"``. A view range or coverage target left ``None`` comes from the
+world's :attr:`~eeslam.world.base.World.calibration` (``mc_view_range_m``, ``mc_target_coverage``:
+``conf/env/envK.yaml``, declared calibration to Table 4), else from :class:`CoverageConfig`.
 No route is hand-written: any :class:`~eeslam.world.base.World` works. The phase stays
 ``"explore"`` throughout.
 
@@ -20,6 +21,7 @@ The operator steers by where the robot really is in the building, not by the SLA
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -36,6 +38,8 @@ from eeslam.world.coverage import explorable_mask
 
 log = logging.getLogger(__name__)
 
+#: Coverage settings that a world's calibration block may set: setting -> calibration key.
+WORLD_CALIBRATED = {"view_range_m": "mc_view_range_m", "target_coverage": "mc_target_coverage"}
 _MC_FOLLOWER = {"slow_down": False, "lookahead_m": 0.25, "max_yaw_rate_rad_s": 1.0}
 
 
@@ -76,7 +80,8 @@ class ManualControlPolicy:
         self._localiser: KnownMapLocaliser | None = None
         self.n_laps = int(n_laps)
         self.costmap_cfg = CostmapConfig(**dict(costmap or {}))
-        self.coverage_cfg = CoverageConfig(**dict(coverage or {}))
+        self._coverage = dict(coverage or {})
+        self.coverage_cfg = self._coverage_for({})
         fol = {**_MC_FOLLOWER, **dict(follower or {}), "speed_m_s": float(speed_m_s)}
         self.follower_cfg = FollowerConfig(**fol)
         self.route_xy_m = np.zeros((0, 2))
@@ -84,9 +89,19 @@ class ManualControlPolicy:
         self.planned_coverage = 0.0
         self.progress = 0
 
+    def _coverage_for(self, calibration: Mapping[str, float]) -> CoverageConfig:
+        """The coverage settings: each value given, else the world's calibration, else the
+        default."""
+        given = {k: v for k, v in self._coverage.items() if v is not None}
+        for key, calib_key in WORLD_CALIBRATED.items():
+            if key not in given and calib_key in calibration:
+                given[key] = calibration[calib_key]
+        return CoverageConfig(**given)
+
     def reset(self, world: World, rng: np.random.Generator) -> None:
         """Plan the route on ``world``'s ground truth (deterministic; ``rng`` is unused)."""
         del rng
+        self.coverage_cfg = self._coverage_for(world.calibration)
         spec = world.spec
         r, c = world_to_cell(spec, np.array([world.start.x_m]), np.array([world.start.y_m]))
         if not bool(in_bounds(spec, r, c)[0]) or world.occupied[r[0], c[0]]:

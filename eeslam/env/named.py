@@ -16,7 +16,7 @@ from typing import Any
 from eeslam.env.active_slam_env import ActiveSlamEnv
 from eeslam.errors import EeslamInputError
 from eeslam.paths import CONF_DIR
-from eeslam.world.base import ENV_NODE_EXTRA_KEYS, World
+from eeslam.world.base import ENV_NODE_EXTRA_KEYS, World, with_calibration
 
 #: The config group (folder of ``conf/``) of each keyword.
 GROUPS = {"world": "env", "sim": "sim", "slam": "slam", "reward": "reward"}
@@ -48,9 +48,11 @@ def build_named(keyword: str, value: Any) -> Any:
 
     node = OmegaConf.to_container(OmegaConf.load(path), resolve=True)
     assert isinstance(node, dict)
-    for key in _META + (ENV_NODE_EXTRA_KEYS if group == "env" else ()):
+    extra = {k: node.pop(k) for k in ENV_NODE_EXTRA_KEYS if group == "env" and k in node}
+    for key in _META:
         node.pop(key, None)
-    return instantiate(node, _convert_="all")
+    built = instantiate(node, _convert_="all")
+    return with_calibration(built, extra) if group == "env" else built
 
 
 def make_named_env(world: Any = "env1", sim: Any = None, slam: Any = "oracle",

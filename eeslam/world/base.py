@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
 from eeslam.types import GridSpec, Pose2D
 
 #: Keys of a ``conf/env`` node that are no arguments of its builder: ``calibration`` holds per-world
-#: values that other groups read by interpolation (``conf/agent/mc.yaml``). Every place that
-#: instantiates an env node drops them.
+#: values for the methods run in it (``mc_view_range_m``, ``mc_target_coverage``; read by
+#: :class:`baselines.mc.policy.ManualControlPolicy`). Every place that instantiates an env node
+#: drops them and attaches the block to the world (:func:`with_calibration`).
 ENV_NODE_EXTRA_KEYS: tuple[str, ...] = ("calibration",)
 
 
@@ -36,6 +39,10 @@ class World:
         ``None`` for worlds that only exist as rasters (imported ROS maps).
     source
         Where the world came from (a file path or ``"builtin:env1"``).
+    calibration
+        Declared per-world values for the methods (the env node's ``calibration`` block; empty
+        for a world without one). They live with the world, not in a method's settings, so one
+        method is one table row across worlds.
     """
 
     name: str
@@ -45,6 +52,7 @@ class World:
     area_m2: float
     segments_m: np.ndarray | None = None
     source: str = ""
+    calibration: Mapping[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.occupied.shape != self.spec.shape or self.occupied.dtype != np.bool_:
@@ -52,3 +60,11 @@ class World:
                 f"world {self.name}: occupied must be bool of shape {self.spec.shape}, "
                 f"got {self.occupied.dtype} {self.occupied.shape}"
             )
+
+
+def with_calibration(world: World, env_node: Mapping[str, Any]) -> World:
+    """``world`` carrying the ``calibration`` block of the env node it was built from."""
+    block = env_node.get("calibration") if hasattr(env_node, "get") else None
+    if not block:
+        return world
+    return replace(world, calibration={str(k): float(v) for k, v in dict(block).items()})

@@ -1,4 +1,5 @@
-"""MC's per-world coverage calibration: ``env.calibration`` sets ``agent.coverage`` (issue #18)."""
+"""MC's per-world coverage calibration: ``env.calibration`` travels with the world and sets MC's
+coverage values left null (issue #18); MC stays one table row across worlds."""
 
 from __future__ import annotations
 
@@ -24,26 +25,44 @@ def _cfg(*overrides: str):  # type: ignore[no-untyped-def]
         return compose("config", overrides=["method=MC", *overrides])
 
 
+def _planned(*overrides: str) -> ManualControlPolicy:
+    cfg = _cfg(*overrides)
+    policy = build_policy(cfg)
+    assert isinstance(policy, ManualControlPolicy)
+    policy.reset(build_world(cfg.env), np.random.default_rng(0))
+    return policy
+
+
 @pytest.mark.parametrize("env", ["env1", "env2", "env3"])
 def test_a_paper_world_sets_mc_coverage_and_still_builds(env: str) -> None:
     cfg = _cfg(f"env={env}")
-    policy = build_policy(cfg)
-    assert isinstance(policy, ManualControlPolicy)
+    world = build_world(cfg.env)  # the calibration block is no builder argument ...
+    assert world.name == env and dict(world.calibration) == dict(cfg.env.calibration)
+    assert build_named("world", env).calibration == world.calibration  # gymnasium.make too
+    policy = _planned(f"env={env}")
     assert policy.coverage_cfg.view_range_m == cfg.env.calibration.mc_view_range_m
     assert policy.coverage_cfg.target_coverage == cfg.env.calibration.mc_target_coverage
-    assert build_world(cfg.env).name == env  # the calibration block is not a builder argument
-    assert build_named("world", env).name == env  # nor through gymnasium.make(world=...)
+
+
+def test_mc_is_one_table_row_across_the_calibrated_worlds() -> None:
+    from omegaconf import OmegaConf
+
+    from eeslam.identity import row_settings, settings_key, settings_of
+
+    keys = {settings_key(row_settings(settings_of(OmegaConf.to_container(
+        _cfg(f"env={env}", f"seed={seed}"), resolve=True))))
+        for env, seed in (("env1", 0), ("env2", 1), ("env3", 2))}
+    assert len(keys) == 1
 
 
 def test_worlds_without_calibration_keep_the_defaults_and_the_command_line_wins() -> None:
     default = CoverageConfig()
-    plain = build_policy(_cfg("env=generated"))
-    assert isinstance(plain, ManualControlPolicy)
+    plain = _planned("env=generated")
     assert plain.coverage_cfg.view_range_m == default.view_range_m
     assert plain.coverage_cfg.target_coverage == default.target_coverage
-    pinned = build_policy(_cfg("env=env3", "agent.coverage.view_range_m=3.0"))
-    assert isinstance(pinned, ManualControlPolicy)
+    pinned = _planned("env=env3", "agent.coverage.view_range_m=3.0")
     assert pinned.coverage_cfg.view_range_m == 3.0
+    assert pinned.coverage_cfg.target_coverage == 0.997      # the world's, not pinned
 
 
 def _hall() -> World:

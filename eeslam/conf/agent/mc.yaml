@@ -14,14 +14,14 @@ costmap:
   cost_scaling: 6.0
   inflation_weight: 6.0
   unknown_cost: 1.0
-coverage:                      # a world's `calibration:` block sets the two it names (conf/env/)
-  view_range_m: ${oc.select:env.calibration.mc_view_range_m,2.5}  # every explorable cell within
-                               # this of a viewpoint (lidar 3.5 m); smaller: more viewpoints, a
-                               # longer lap
+coverage:                      # null: the world's `calibration:` block (conf/env/envK.yaml), else
+                               # baselines.mc.coverage.CoverageConfig's default (2.5 m, 0.995)
+  view_range_m: null           # every explorable cell within this of a viewpoint (lidar 3.5 m);
+                               # smaller: more viewpoints, a longer lap
   n_rays: 360
   candidate_spacing_m: 0.4
-  target_coverage: ${oc.select:env.calibration.mc_target_coverage,0.995}  # share of explorable
-                               # cells the viewpoints must see; lower drops the costliest corners
+  target_coverage: null        # share of explorable cells the viewpoints must see; lower drops
+                               # the costliest corners
   min_gain_cells: 4
   max_viewpoints: 200
   two_opt_rounds: 50
