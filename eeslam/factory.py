@@ -25,7 +25,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from eeslam.errors import EeslamInputError
 from eeslam.policy import Policy
-from eeslam.world.base import ENV_NODE_EXTRA_KEYS, World, with_calibration
+from eeslam.world.base import CALIBRATION_KEY, World, with_calibration
 
 log = logging.getLogger(__name__)
 
@@ -89,11 +89,11 @@ def build_world(env_cfg: Any) -> World:
     a 1e6 m cell) is refused (:func:`eeslam.config_rules.check_world`)."""
     from eeslam.config_rules import check_world
 
-    world = _instantiate(env_cfg, "env", META_KEYS + ENV_NODE_EXTRA_KEYS)
+    world = _instantiate(env_cfg, "env", (*META_KEYS, CALIBRATION_KEY))
     if not isinstance(world, World):
         raise EeslamInputError(None, "env._target_", f"did not build a World: {type(world)}")
     check_world(world)
-    return with_calibration(world, env_cfg)
+    return with_calibration(world, env_cfg.get(CALIBRATION_KEY))
 
 
 def build_sim_config(cfg: DictConfig) -> Any:

@@ -16,7 +16,7 @@ from typing import Any
 from eeslam.env.active_slam_env import ActiveSlamEnv
 from eeslam.errors import EeslamInputError
 from eeslam.paths import CONF_DIR
-from eeslam.world.base import ENV_NODE_EXTRA_KEYS, World, with_calibration
+from eeslam.world.base import CALIBRATION_KEY, World, with_calibration
 
 #: The config group (folder of ``conf/``) of each keyword.
 GROUPS = {"world": "env", "sim": "sim", "slam": "slam", "reward": "reward"}
@@ -48,11 +48,11 @@ def build_named(keyword: str, value: Any) -> Any:
 
     node = OmegaConf.to_container(OmegaConf.load(path), resolve=True)
     assert isinstance(node, dict)
-    extra = {k: node.pop(k) for k in ENV_NODE_EXTRA_KEYS if group == "env" and k in node}
+    block = node.pop(CALIBRATION_KEY, None) if group == "env" else None
     for key in _META:
         node.pop(key, None)
     built = instantiate(node, _convert_="all")
-    return with_calibration(built, extra) if group == "env" else built
+    return with_calibration(built, block) if block else built
 
 
 def make_named_env(world: Any = "env1", sim: Any = None, slam: Any = "oracle",

@@ -10,11 +10,11 @@ import numpy as np
 
 from eeslam.types import GridSpec, Pose2D
 
-#: Keys of a ``conf/env`` node that are no arguments of its builder: ``calibration`` holds per-world
-#: values for the methods run in it (``mc_view_range_m``, ``mc_target_coverage``; read by
+#: The key of a ``conf/env`` node that is no argument of its builder: per-world values for the
+#: methods run in it (``mc_view_range_m``, ``mc_target_coverage``; read by
 #: :class:`baselines.mc.policy.ManualControlPolicy`). Every place that instantiates an env node
-#: drops them and attaches the block to the world (:func:`with_calibration`).
-ENV_NODE_EXTRA_KEYS: tuple[str, ...] = ("calibration",)
+#: takes it out and attaches it to the world (:func:`with_calibration`).
+CALIBRATION_KEY = "calibration"
 
 
 @dataclass(frozen=True)
@@ -62,9 +62,8 @@ class World:
             )
 
 
-def with_calibration(world: World, env_node: Mapping[str, Any]) -> World:
+def with_calibration(world: World, block: Mapping[str, Any] | None) -> World:
     """``world`` carrying the ``calibration`` block of the env node it was built from."""
-    block = env_node.get("calibration") if hasattr(env_node, "get") else None
     if not block:
         return world
     return replace(world, calibration={str(k): float(v) for k, v in dict(block).items()})

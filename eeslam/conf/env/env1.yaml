@@ -10,8 +10,9 @@ start_clearance_m: 0.2    # a start must be at least this far from any obstacle 
 seed: 0                   # seeds the start choice (only used when no start is given)
 # Declared calibration to Table 4 (docs/ASSUMPTIONS.md "MC: speed and laps"): MC's coverage
 # settings here, chosen so that its one closed lap at 0.09 m/s drives about what the paper's
-# operator drove (25.0 m, 230 s; 1.14 m/m^2). They travel with the world (World.calibration),
-# where MC reads them; a world without this block keeps MC's defaults (2.5 m, 0.995).
+# operator drove (25.0 m, 230 s; 1.14 m/m^2). They travel with the world
+# (World.calibration), where MC reads them; a world without this block keeps MC's defaults
+# (2.5 m, 0.995).
 calibration:
   mc_view_range_m: 2.5        # MC's coverage.view_range_m when that is null
   mc_target_coverage: 0.98    # MC's coverage.target_coverage when null
