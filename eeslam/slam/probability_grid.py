@@ -20,9 +20,10 @@ GROW_SLACK_M = 2.0  #: a grid that must grow grows this much further on that sid
 
 def insert_rays(lo: np.ndarray, stamp: np.ndarray, known: np.ndarray, sid: int,
                 origin_rc: np.ndarray, end_rc: np.ndarray, is_hit: np.ndarray, l_hit: float,
-                l_miss: float, l_min: float, l_max: float) -> None:
+                l_miss: float, l_min: float, l_max: float) -> np.ndarray:
     """Insert one scan into a log-odds grid with the one map-update kernel
-    (:mod:`eeslam.slam.grid_update`): each cell updated at most once, hits win.
+    (:mod:`eeslam.slam.grid_update`): each cell updated at most once, hits win. Returns the
+    flat indices of the updated cells.
 
     Parameters
     ----------
@@ -37,6 +38,12 @@ def insert_rays(lo: np.ndarray, stamp: np.ndarray, known: np.ndarray, sid: int,
     cells, n_hit = scan_cells(origin_rc, end_rc, is_hit, stamp, sid)
     update_dense(lo, cells, n_hit, l_hit, l_miss, l_min, l_max)
     np.put(known, cells, True)
+    return cells
+
+
+def occupancy_probability(log_odds: np.ndarray) -> np.ndarray:
+    """``1 - 1 / (1 + exp(l))`` elementwise, in the dtype of ``log_odds`` (float32 here)."""
+    return 1.0 - 1.0 / (1.0 + np.exp(log_odds))
 
 
 class ProbabilityGrid:
@@ -52,6 +59,9 @@ class ProbabilityGrid:
         n = int(math.ceil(2.0 * half_size_m / resolution_m))
         self.origin_xy = np.asarray(center_xy, dtype=np.float64) - half_size_m
         self.log_odds = np.zeros((n, n), dtype=np.float32)
+        # occupancy_probability(log_odds), kept in step cell by cell as scans are inserted
+        # (the matcher's window then needs no exp of its own)
+        self.prob = occupancy_probability(self.log_odds)
         self.stamp = np.full((n, n), -1, dtype=np.int32)
         self.known = np.zeros((n, n), dtype=np.bool_)
         self.l_hit, self.l_miss = logit(p_hit), logit(p_miss)
@@ -83,6 +93,7 @@ class ProbabilityGrid:
                                           for p in (pad_r0, pad_r1, pad_c0, pad_c1))
         pad = ((pad_r0, pad_r1), (pad_c0, pad_c1))
         self.log_odds = np.pad(self.log_odds, pad)
+        self.prob = np.pad(self.prob, pad, constant_values=occupancy_probability(np.float32(0)))
         self.stamp = np.pad(self.stamp, pad, constant_values=-1)
         self.known = np.pad(self.known, pad)
         self.origin_xy = self.origin_xy - np.array([pad_c0, pad_r0]) * res
@@ -92,9 +103,11 @@ class ProbabilityGrid:
         if end_xy.shape[0] == 0:
             return
         self._grow_to(np.vstack([end_xy, sensor_xy[None]]), 4.0 * self.resolution_m)
-        insert_rays(self.log_odds, self.stamp, self.known, self.n_inserted,
-                    self.to_cells(sensor_xy), self.to_cells(end_xy), is_hit.astype(np.bool_),
-                    self.l_hit, self.l_miss, self.l_min, self.l_max)
+        cells = insert_rays(self.log_odds, self.stamp, self.known, self.n_inserted,
+                            self.to_cells(sensor_xy), self.to_cells(end_xy),
+                            is_hit.astype(np.bool_), self.l_hit, self.l_miss, self.l_min,
+                            self.l_max)
+        self.prob.reshape(-1)[cells] = occupancy_probability(self.log_odds.reshape(-1)[cells])
         self.n_inserted += 1
 
     def probability(self) -> np.ndarray:
@@ -122,8 +135,7 @@ class ProbabilityGrid:
         r0 = int(np.clip(np.floor((xy_min[1] - self.origin_xy[1]) / res), 0, ny - 1))
         c1 = int(np.clip(np.ceil((xy_max[0] - self.origin_xy[0]) / res) + 1, c0 + 1, nx))
         r1 = int(np.clip(np.ceil((xy_max[1] - self.origin_xy[1]) / res) + 1, r0 + 1, ny))
-        lo = self.log_odds[r0:r1, c0:c1]
-        p = (1.0 - 1.0 / (1.0 + np.exp(lo))).astype(np.float32)
+        p = self.prob[r0:r1, c0:c1].copy()  # = occupancy_probability of the window (float32)
         return p, self.known[r0:r1, c0:c1], self.origin_xy + np.array([c0, r0]) * res
 
     def known_fraction(self, xy: np.ndarray) -> float:
@@ -145,6 +157,7 @@ class ProbabilityGrid:
             return
         r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
         self.log_odds = np.ascontiguousarray(self.log_odds[r0:r1, c0:c1])
+        self.prob = np.ascontiguousarray(self.prob[r0:r1, c0:c1])
         self.known = np.ascontiguousarray(self.known[r0:r1, c0:c1])
         self.stamp = np.zeros((0, 0), dtype=np.int32)  # finished: no more inserts
         self.origin_xy = self.origin_xy + np.array([c0, r0]) * self.resolution_m

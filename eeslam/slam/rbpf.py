@@ -123,8 +123,23 @@ class RbpfSlam:
         is_hit = np.r_[np.ones(len(hits), bool), np.zeros(len(misses), bool)]
         s = self.spec
         poses = self.poses if only is None else self.poses[only:only + 1]
+        twins = self._twins() if only is None else None
         self.maps.insert_all(poses, rays, is_hit, (s.origin_x_m, s.origin_y_m), s.resolution_m,
-                             *self.l_params, first=0 if only is None else only)
+                             *self.l_params, first=0 if only is None else only, twins=twins)
+
+    def _twins(self) -> np.ndarray:
+        """``(n,)``: for particle ``k``, the first ``j < k`` with the same pose (bit for bit)
+        and the same map table (copies made by resampling), else ``-1``. A twin's match,
+        proposal and map update are the same numbers as its original's, so they are done once
+        (:func:`propagate_particles`, :meth:`TiledMaps.insert_all`)."""
+        twins = np.full(self.n, -1, dtype=np.int64)
+        seen: dict[bytes, int] = {}
+        tables = self.maps.tables
+        for k in range(self.n):
+            j = seen.setdefault(self.poses[k].tobytes(), k)
+            if j != k and np.array_equal(tables[j], tables[k]):
+                twins[k] = j
+        return twins
 
     def _kernel_args(self) -> tuple[float, float, float, int, float, int, float, float]:
         s = self.spec
@@ -180,7 +195,7 @@ class RbpfSlam:
             self.maps.tables, self.maps.pool, self.poses, np.asarray(delta, dtype=np.float64),
             var, np.ascontiguousarray(pts, dtype=np.float64), *self._kernel_args(), lin, ang,
             nref, self.min_score_frac * pts.shape[0], self.spec.resolution_m, math.radians(0.5),
-            z_prop, z_motion)
+            z_prop, z_motion, self._twins())
         self.n_match_failures += int(n_failed)
         return np.asarray(inc) / self.temperature
 

@@ -37,6 +37,16 @@ def score_and_likelihood(table, pool, pose, pts, back, ox, oy, res, kernel, occ_
                          sigma_score_m, sigma_lik_m):  # pragma: no cover
     """``(score, log_likelihood)`` of robot-frame points ``pts`` (n, 2) at ``pose`` (3,);
     ``back`` = :func:`free_back_points` of ``pts``."""
+    return _evaluate(table, pool, pose, pts, back, ox, oy, res, kernel, occ_lo, sigma_score_m,
+                     sigma_lik_m, True)
+
+
+@nb.njit(cache=True)
+def _evaluate(table, pool, pose, pts, back, ox, oy, res, kernel, occ_lo, sigma_score_m,
+              sigma_lik_m, want_score):  # pragma: no cover
+    """:func:`score_and_likelihood`; with ``want_score`` false the score is left at 0 (no
+    ``exp`` per point: the proposal and the lattice search use the likelihood only) and the
+    likelihood is the same to the last bit."""
     shift = tile_shift(pool.shape[1])
     mask = (1 << shift) - 1
     c = math.cos(pose[2])
@@ -88,7 +98,8 @@ def score_and_likelihood(table, pool, pose, pts, back, ox, oy, res, kernel, occ_
                 if d2 < best:
                     best = d2
         if best < 1e17:
-            score += math.exp(-best * inv_s2)
+            if want_score:
+                score += math.exp(-best * inv_s2)
             lik -= best * inv_l2
         else:
             lik -= null
@@ -106,9 +117,12 @@ def hill_climb(table, pool, start, pts, back, ox, oy, res, kernel, occ_lo, sig_s
     lin = step_lin_m
     ang = step_ang_rad
     ref = 0
+    undo = -1  # the move back to the pose just left (its score is below ``best``)
+    prev = x.copy()
     while ref < n_refinements:
         improved = False
         cand = x.copy()
+        chosen = -1
         for move in range(6):
             y = x.copy()
             if move == 0:
@@ -123,19 +137,34 @@ def hill_climb(table, pool, start, pts, back, ox, oy, res, kernel, occ_lo, sig_s
                 y[2] += ang
             else:
                 y[2] -= ang
+            if move == undo and _same_pose(y, prev):
+                continue  # scored before, lower than ``best``: it cannot be chosen
             sc, _ = score_and_likelihood(table, pool, y, pts, back, ox, oy, res, kernel,
                                          occ_lo, sig_s, sig_l)
             if sc > best:
                 best = sc
                 cand = y
                 improved = True
+                chosen = move
         if improved:
+            prev = x
             x = cand
+            undo = chosen ^ 1  # 0 <-> 1, 2 <-> 3, 4 <-> 5
         else:
             lin *= 0.5
             ang *= 0.5
             ref += 1
+            undo = -1
     return x, best
+
+
+@nb.njit(cache=True, inline="always")
+def _same_pose(a, b):  # type: ignore[no-untyped-def]  # pragma: no cover
+    """The same three floats, bit for bit (signed zeros told apart)."""
+    for i in range(3):
+        if a[i] != b[i] or math.copysign(1.0, a[i]) != math.copysign(1.0, b[i]):
+            return False
+    return True
 
 
 @nb.njit(cache=True)
@@ -155,8 +184,8 @@ def gaussian_proposal(table, pool, mode, pred, motion_var, pts, back, ox, oy, re
                 x[0] += a * d_lin
                 x[1] += b * d_lin
                 x[2] += e * d_ang
-                _, lik = score_and_likelihood(table, pool, x, pts, back, ox, oy, res, kernel,
-                                              occ_lo, sig_s, sig_l)
+                _, lik = _evaluate(table, pool, x, pts, back, ox, oy, res, kernel, occ_lo,
+                                   sig_s, sig_l, False)
                 dth = (x[2] - pred[2] + math.pi) % (2 * math.pi) - math.pi
                 lp = -0.5 * ((x[0] - pred[0]) ** 2 / motion_var[0]
                              + (x[1] - pred[1]) ** 2 / motion_var[1] + dth**2 / motion_var[2])
@@ -209,31 +238,51 @@ def _cholesky3(a):  # type: ignore[no-untyped-def]  # pragma: no cover
 @nb.njit(cache=True)
 def propagate_particles(tables, pool, poses, delta, motion_var, pts, ox, oy, res, kernel,
                         free_back_m, occ_lo, sig_s, sig_l, step_lin_m, step_ang_rad,
-                        n_refinements, min_score, d_lin, d_ang, z_proposal,
-                        z_motion):  # pragma: no cover
+                        n_refinements, min_score, d_lin, d_ang, z_proposal, z_motion,
+                        twin):  # pragma: no cover
     """One filter step of every particle ``k`` (in place on ``poses``), as Grisetti et al.
     (2007) §IV: hill-climb from the odometry prediction to the likelihood's mode; if its score
     exceeds ``min_score``, draw from the Gaussian proposal around the mode (Eqs. 18-21) with
     the standard normals ``z_proposal[k]`` and return the log-weight increment ``log η``;
     otherwise draw from the motion model (σ = ``sqrt(motion_var)``, normals ``z_motion[k]``)
-    and return the scan log-likelihood. Returns the increments ``(n,)`` and how many particles
-    fell back to the motion model."""
+    and return the scan log-likelihood. ``twin[k] = j < k`` when particle ``j`` has the same
+    pose and map (a resampled copy; ``-1`` otherwise): its match and proposal are taken, not
+    recomputed (the same numbers), and only its own normals differ. Returns the increments
+    ``(n,)`` and how many particles fell back to the motion model."""
     n = poses.shape[0]
     out = np.empty(n)
     n_failed = 0
     jitter = np.array([1e-8, 1e-8, 1e-10])
     back = free_back_points(pts, free_back_m)
+    scores = np.empty(n)
+    means = np.empty((n, 3))
+    lows = np.empty((n, 3, 3))
+    etas = np.empty(n)
     for k in range(n):
+        j = twin[k]
         pred = _compose(poses[k], delta)
-        mode, sc = hill_climb(tables[k], pool, pred, pts, back, ox, oy, res, kernel, occ_lo,
-                              sig_s, sig_l, step_lin_m, step_ang_rad, n_refinements)
+        mode = pred
+        if j >= 0:
+            sc = scores[j]
+        else:
+            mode, sc = hill_climb(tables[k], pool, pred, pts, back, ox, oy, res, kernel,
+                                  occ_lo, sig_s, sig_l, step_lin_m, step_ang_rad, n_refinements)
+        scores[k] = sc
         if sc > min_score:
-            mean, cov, log_eta = gaussian_proposal(tables[k], pool, mode, pred, motion_var, pts,
-                                                   back, ox, oy, res, kernel, occ_lo, sig_s,
-                                                   sig_l, d_lin, d_ang)
-            for i in range(3):
-                cov[i, i] += jitter[i]
-            low = _cholesky3(cov)
+            if j >= 0:
+                means[k] = means[j]
+                lows[k] = lows[j]
+                etas[k] = etas[j]
+            else:
+                mean, cov, log_eta = gaussian_proposal(tables[k], pool, mode, pred, motion_var,
+                                                       pts, back, ox, oy, res, kernel, occ_lo,
+                                                       sig_s, sig_l, d_lin, d_ang)
+                for i in range(3):
+                    cov[i, i] += jitter[i]
+                means[k] = mean
+                lows[k] = _cholesky3(cov)
+                etas[k] = log_eta
+            mean, low, log_eta = means[k].copy(), lows[k].copy(), etas[k]
             new = mean + low @ z_proposal[k]
             poses[k, 0] = new[0]
             poses[k, 1] = new[1]
@@ -242,8 +291,8 @@ def propagate_particles(tables, pool, poses, delta, motion_var, pts, ox, oy, res
         else:
             noisy = delta + np.sqrt(motion_var) * z_motion[k]
             poses[k] = _compose(poses[k], noisy)
-            _, lik = score_and_likelihood(tables[k], pool, poses[k], pts, back, ox, oy, res,
-                                          kernel, occ_lo, sig_s, sig_l)
+            _, lik = _evaluate(tables[k], pool, poses[k], pts, back, ox, oy, res, kernel,
+                               occ_lo, sig_s, sig_l, False)
             out[k] = lik
             n_failed += 1
     return out, n_failed
@@ -262,8 +311,8 @@ def lattice_search(table, pool, center, motion_var, pts, back, ox, oy, res, kern
     nl = int(lin_window_m / lin_step_m + 1e-9) if lin_step_m > 0.0 else 0
     na = int(ang_window_rad / ang_step_rad + 1e-9) if ang_step_rad > 0.0 else 0
     best = center.copy()
-    _, best_obj = score_and_likelihood(table, pool, center, pts, back, ox, oy, res, kernel,
-                                       occ_lo, sig_s, sig_l)
+    _, best_obj = _evaluate(table, pool, center, pts, back, ox, oy, res, kernel, occ_lo,
+                            sig_s, sig_l, False)
     y = center.copy()
     for ia in range(-na, na + 1):
         y[2] = center[2] + ia * ang_step_rad
@@ -278,8 +327,8 @@ def lattice_search(table, pool, center, motion_var, pts, back, ox, oy, res, kern
                                                    + iy * iy / motion_var[1])
                 if lp <= best_obj:  # the log-likelihood is <= 0: this node cannot win
                     continue
-                _, lik = score_and_likelihood(table, pool, y, pts, back, ox, oy, res, kernel,
-                                              occ_lo, sig_s, sig_l)
+                _, lik = _evaluate(table, pool, y, pts, back, ox, oy, res, kernel, occ_lo,
+                                   sig_s, sig_l, False)
                 if lik + lp > best_obj:
                     best_obj = lik + lp
                     best[:] = y

@@ -59,20 +59,36 @@ def _pyramid(prob, levels, fill):  # pragma: no cover
     for h in range(1, levels):
         w = 2 ** (h - 1)
         cur = out[h - 1]
-        for r in range(H):  # max over rows r, r + w
-            for c in range(W):
-                a = cur[r, c]
-                if r + w < H and cur[r + w, c] > a:
-                    a = cur[r + w, c]
-                col[r, c] = a
+        for r in range(H):  # max over rows r, r + w (branch-free inner loops vectorise)
+            if r + w < H:
+                for c in range(W):
+                    col[r, c] = max(cur[r, c], cur[r + w, c])
+            else:
+                for c in range(W):
+                    col[r, c] = cur[r, c]
         nxt = out[h]
         for r in range(H):  # then over columns c, c + w
-            for c in range(W):
-                a = col[r, c]
-                if c + w < W and col[r, c + w] > a:
-                    a = col[r, c + w]
-                nxt[r, c] = a
+            for c in range(W - w):
+                nxt[r, c] = max(col[r, c], col[r, c + w])
+            for c in range(max(0, W - w), W):
+                nxt[r, c] = col[r, c]
     return out, pad
+
+
+def _pyramid_reference(prob: np.ndarray, levels: int, p_min: float) -> np.ndarray:
+    """The pyramid by NumPy max-pooling: the reference :func:`_pyramid` is tested against."""
+    pad = 2 ** (levels - 1)
+    base = np.pad(quantise(prob), pad, constant_values=quantise(p_min))
+    out = [base]
+    for h in range(1, levels):
+        w = 2 ** (h - 1)
+        cur = out[-1]
+        col = cur.copy()
+        col[:-w] = np.maximum(cur[:-w], cur[w:])
+        nxt = col.copy()
+        nxt[:, :-w] = np.maximum(col[:, :-w], col[:, w:])
+        out.append(nxt)
+    return np.stack(out)
 
 
 def precompute_pyramid(prob: np.ndarray, levels: int, p_min: float) -> tuple[np.ndarray, int]:

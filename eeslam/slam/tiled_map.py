@@ -57,12 +57,21 @@ def apply_cells(table, pool, refcount, free_stack, free_n, tstamp, sid, cells, n
     its first write when it is shared or new (copy-on-write). Returns the number of tiles
     copied, or ``-needed`` when the pool's free list is too short (nothing is written then;
     grow the pool and call again)."""
-    T = pool.shape[1]
-    need = 0  # phase 1: tiles that need a fresh or private copy
-    for j in range(cells.shape[0]):
-        r = cells[j] // nx
+    shift = tile_shift(pool.shape[1])  # cells are >= 0: tile by a shift, offset by a mask
+    mask = (1 << shift) - 1
+    m = cells.shape[0]
+    rows = np.empty(m, dtype=np.int64)
+    cols = np.empty(m, dtype=np.int64)
+    inv_nx = 1.0 / nx
+    need = 0  # phase 1: row and column of each cell; tiles that need a fresh or private copy
+    for j in range(m):
+        # row = cells[j] // nx without an integer division: (i + 0.5) / nx lies at least
+        # 0.5 / nx from an integer, far beyond the rounding of the product
+        r = int((cells[j] + 0.5) * inv_nx)
         c = cells[j] - r * nx
-        tr, tc = r // T, c // T
+        rows[j] = r
+        cols[j] = c
+        tr, tc = r >> shift, c >> shift
         if tstamp[tr, tc] == sid:
             continue
         tstamp[tr, tc] = sid
@@ -72,26 +81,29 @@ def apply_cells(table, pool, refcount, free_stack, free_n, tstamp, sid, cells, n
     if need > free_n[0]:
         return -need
     used = 0
-    for j in range(cells.shape[0]):
-        r = cells[j] // nx
-        c = cells[j] - r * nx
-        tr, tc = r // T, c // T
-        t = table[tr, tc]
-        if t < 0 or refcount[t] > 1:
-            free_n[0] -= 1
-            nt = free_stack[free_n[0]]
-            if t < 0:
-                pool[nt] = -32768
-            else:
-                pool[nt] = pool[t]
-                refcount[t] -= 1
-            refcount[nt] = 1
-            table[tr, tc] = nt
-            t = nt
-            used += 1
-        v = pool[t, r - tr * T, c - tc * T]
+    last_tr, last_tc, t = -1, -1, -1
+    for j in range(m):
+        r = rows[j]
+        c = cols[j]
+        tr, tc = r >> shift, c >> shift
+        if tr != last_tr or tc != last_tc:  # consecutive cells of a ray share their tile
+            last_tr, last_tc = tr, tc
+            t = table[tr, tc]
+            if t < 0 or refcount[t] > 1:
+                free_n[0] -= 1
+                nt = free_stack[free_n[0]]
+                if t < 0:
+                    pool[nt] = -32768
+                else:
+                    pool[nt] = pool[t]
+                    refcount[t] -= 1
+                refcount[nt] = 1
+                table[tr, tc] = nt
+                t = nt
+                used += 1
+        v = pool[t, r & mask, c & mask]
         base = 0 if v == -32768 else v
-        pool[t, r - tr * T, c - tc * T] = log_odds_update(
+        pool[t, r & mask, c & mask] = log_odds_update(
             base, l_hit if j < n_hit else l_miss, l_min, l_max)
     return used
 
@@ -171,22 +183,35 @@ class TiledMaps:
 
     def insert_all(self, poses: np.ndarray, rays: np.ndarray, is_hit: np.ndarray,
                    origin_xy: tuple[float, float], resolution_m: float, l_hit: int, l_miss: int,
-                   l_min: int, l_max: int, first: int = 0) -> None:
+                   l_min: int, l_max: int, first: int = 0,
+                   twins: np.ndarray | None = None) -> None:
         """Insert robot-frame ``rays`` (m, 2) into the maps of particles ``first, first + 1,
         ...`` at their poses ``poses`` (n, 3) (map frame; the grid's cell ``(0, 0)`` at
-        ``origin_xy``)."""
-        k = 0
+        ``origin_xy``). ``twins[k] = j < k`` (``first = 0`` only) says that particle ``k`` has
+        the same pose and table as ``j``: ``k`` then gets ``j``'s updated table (shared
+        tiles, the same cells and values as inserting it again), ``-1`` inserts."""
+        tables = self.tables[first:first + poses.shape[0]]
         rays = np.ascontiguousarray(rays, dtype=np.float64)
         hit = np.asarray(is_hit, dtype=np.bool_)
-        while k < poses.shape[0]:
+        own = (np.arange(poses.shape[0]) if twins is None
+               else np.flatnonzero(np.asarray(twins) < 0))
+        sub_t = tables[own] if own.size < poses.shape[0] else tables
+        sub_p = np.ascontiguousarray(poses[own])
+        k = 0
+        while k < own.size:
             k, need, self.sid = insert_particles(
-                self.tables[first:first + poses.shape[0]], self.pool, self.refcount,
-                self.free_stack, self.free_n, self.stamp, self.tstamp, np.int64(self.sid),
-                poses, rays, hit, float(origin_xy[0]), float(origin_xy[1]),
-                float(resolution_m), k, l_hit, l_miss, l_min, l_max)
+                sub_t, self.pool, self.refcount, self.free_stack, self.free_n, self.stamp,
+                self.tstamp, np.int64(self.sid), sub_p, rays, hit, float(origin_xy[0]),
+                float(origin_xy[1]), float(resolution_m), k, l_hit, l_miss, l_min, l_max)
             self.sid = int(self.sid)
             if need:
                 self._grow(need)
+        if own.size < poses.shape[0]:
+            assert twins is not None and first == 0
+            tables[own] = sub_t
+            for t in np.flatnonzero(np.asarray(twins) >= 0):
+                tables[t] = tables[twins[t]]
+            self.recount()
 
     def share_from(self, src: int) -> None:
         """Make every particle's map the (shared) map of particle ``src``."""
