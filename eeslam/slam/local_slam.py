@@ -105,11 +105,10 @@ class LocalSlam:
                   + np.max(np.abs(pts)) * math.sin(ang))
         unknown = csm.unknown_probability
         raw, known, origin = g.window_known(world.min(axis=0) - margin,
-                                            world.max(axis=0) + margin)
-        prob = np.where(known, raw, np.float32(unknown))
+                                            world.max(axis=0) + margin, copy=False)
         start = predicted
         if lin > 0 or ang > 0:
-            pyr, pad = precompute_pyramid(prob, csm.levels, unknown)
+            pyr, pad = precompute_pyramid(raw, csm.levels, unknown, known)  # unknown: p_min
             m = branch_and_bound(pyr, pad, origin, g.resolution_m, pts, predicted, lin, ang,
                                  0.0, unknown, csm.translation_delta_cost_weight,
                                  csm.rotation_delta_cost_weight)
@@ -122,8 +121,7 @@ class LocalSlam:
         w_t, w_r = prior_weights(ref, dt_s, math.hypot(odom_delta[0], odom_delta[1]))
         # Cartographer: translation prior at the prediction, rotation prior at the CSM result
         prior = np.array([predicted[0], predicted[1], start[2]])
-        if ref.unknown_probability != unknown:
-            prob = np.where(known, raw, np.float32(ref.unknown_probability))
+        prob = np.where(known, raw, np.float32(ref.unknown_probability))
         out = refine_pose(prob, origin, g.resolution_m, pts, start, prior,
                           ref.occupied_space_weight, w_t, w_r, iters, ref.unknown_probability)
         exit_m = div.max_refinement_exit_cells * g.resolution_m

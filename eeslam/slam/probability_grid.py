@@ -124,18 +124,24 @@ class ProbabilityGrid:
         p[~known] = np.float32(self.p_min if unknown is None else unknown)
         return p, origin
 
-    def window_known(self, xy_min: np.ndarray, xy_max: np.ndarray
+    def window_known(self, xy_min: np.ndarray, xy_max: np.ndarray, copy: bool = True
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """As :meth:`window`, but the probability of every cell (unknown ones included, as
         their log-odds 0 gives) plus the known mask, so that callers can fill unknown cells
-        with several values without recomputing the ``exp``."""
+        with several values without recomputing the ``exp``. ``copy=False``: the
+        probability is a read-only view of the grid's (valid until the next insert)."""
         ny, nx = self.log_odds.shape
         res = self.resolution_m
         c0 = int(np.clip(np.floor((xy_min[0] - self.origin_xy[0]) / res), 0, nx - 1))
         r0 = int(np.clip(np.floor((xy_min[1] - self.origin_xy[1]) / res), 0, ny - 1))
         c1 = int(np.clip(np.ceil((xy_max[0] - self.origin_xy[0]) / res) + 1, c0 + 1, nx))
         r1 = int(np.clip(np.ceil((xy_max[1] - self.origin_xy[1]) / res) + 1, r0 + 1, ny))
-        p = self.prob[r0:r1, c0:c1].copy()  # = occupancy_probability of the window (float32)
+        p = self.prob[r0:r1, c0:c1]  # = occupancy_probability of the window (float32)
+        if copy:
+            p = p.copy()
+        else:
+            p = p.view()
+            p.flags.writeable = False
         return p, self.known[r0:r1, c0:c1], self.origin_xy + np.array([c0, r0]) * res
 
     def known_fraction(self, xy: np.ndarray) -> float:

@@ -38,15 +38,17 @@ def score_and_likelihood(table, pool, pose, pts, back, ox, oy, res, kernel, occ_
     """``(score, log_likelihood)`` of robot-frame points ``pts`` (n, 2) at ``pose`` (3,);
     ``back`` = :func:`free_back_points` of ``pts``."""
     return _evaluate(table, pool, pose, pts, back, ox, oy, res, kernel, occ_lo, sigma_score_m,
-                     sigma_lik_m, True)
+                     sigma_lik_m, True, 0.0, -np.inf)
 
 
 @nb.njit(cache=True)
 def _evaluate(table, pool, pose, pts, back, ox, oy, res, kernel, occ_lo, sigma_score_m,
-              sigma_lik_m, want_score):  # pragma: no cover
+              sigma_lik_m, want_score, lp, beat):  # pragma: no cover
     """:func:`score_and_likelihood`; with ``want_score`` false the score is left at 0 (no
     ``exp`` per point: the proposal and the lattice search use the likelihood only) and the
-    likelihood is the same to the last bit."""
+    likelihood is the same to the last bit. Every term of the log-likelihood is <= 0 and
+    rounding is monotone, so once ``lik + lp <= beat`` the full sum cannot exceed ``beat``
+    either: the partial sum is returned then (``beat = -inf``: never)."""
     shift = tile_shift(pool.shape[1])
     mask = (1 << shift) - 1
     c = math.cos(pose[2])
@@ -58,6 +60,8 @@ def _evaluate(table, pool, pose, pts, back, ox, oy, res, kernel, occ_lo, sigma_s
     lik = 0.0
     null = ((kernel + 1) * res) ** 2 * inv_l2
     for i in range(pts.shape[0]):
+        if lik + lp <= beat:
+            return score, lik
         px, py = pts[i, 0], pts[i, 1]
         if px == 0.0 and py == 0.0:
             continue
@@ -185,7 +189,7 @@ def gaussian_proposal(table, pool, mode, pred, motion_var, pts, back, ox, oy, re
                 x[1] += b * d_lin
                 x[2] += e * d_ang
                 _, lik = _evaluate(table, pool, x, pts, back, ox, oy, res, kernel, occ_lo,
-                                   sig_s, sig_l, False)
+                                   sig_s, sig_l, False, 0.0, -np.inf)
                 dth = (x[2] - pred[2] + math.pi) % (2 * math.pi) - math.pi
                 lp = -0.5 * ((x[0] - pred[0]) ** 2 / motion_var[0]
                              + (x[1] - pred[1]) ** 2 / motion_var[1] + dth**2 / motion_var[2])
@@ -292,7 +296,7 @@ def propagate_particles(tables, pool, poses, delta, motion_var, pts, ox, oy, res
             noisy = delta + np.sqrt(motion_var) * z_motion[k]
             poses[k] = _compose(poses[k], noisy)
             _, lik = _evaluate(tables[k], pool, poses[k], pts, back, ox, oy, res, kernel,
-                               occ_lo, sig_s, sig_l, False)
+                               occ_lo, sig_s, sig_l, False, 0.0, -np.inf)
             out[k] = lik
             n_failed += 1
     return out, n_failed
@@ -312,7 +316,7 @@ def lattice_search(table, pool, center, motion_var, pts, back, ox, oy, res, kern
     na = int(ang_window_rad / ang_step_rad + 1e-9) if ang_step_rad > 0.0 else 0
     best = center.copy()
     _, best_obj = _evaluate(table, pool, center, pts, back, ox, oy, res, kernel, occ_lo,
-                            sig_s, sig_l, False)
+                            sig_s, sig_l, False, 0.0, -np.inf)
     y = center.copy()
     for ia in range(-na, na + 1):
         y[2] = center[2] + ia * ang_step_rad
@@ -328,7 +332,7 @@ def lattice_search(table, pool, center, motion_var, pts, back, ox, oy, res, kern
                 if lp <= best_obj:  # the log-likelihood is <= 0: this node cannot win
                     continue
                 _, lik = _evaluate(table, pool, y, pts, back, ox, oy, res, kernel, occ_lo,
-                                   sig_s, sig_l, False)
+                                   sig_s, sig_l, False, lp, best_obj)  # stops once beaten
                 if lik + lp > best_obj:
                     best_obj = lik + lp
                     best[:] = y

@@ -43,15 +43,21 @@ def quantise(p: np.ndarray | float) -> np.ndarray:
 
 
 @nb.njit(cache=True)
-def _pyramid(prob, levels, fill):  # pragma: no cover
-    """:func:`precompute_pyramid` in one pass per level (no temporaries)."""
+def _pyramid(prob, levels, fill, known, unknown_fill):  # pragma: no cover
+    """:func:`precompute_pyramid` in one pass per level (no temporaries); with a ``known``
+    mask of ``prob``'s shape, cells not known get ``unknown_fill`` (a ``(0, 0)`` mask: all
+    known)."""
     pad = 2 ** (levels - 1)
     ny, nx = prob.shape
     out = np.empty((levels, ny + 2 * pad, nx + 2 * pad), dtype=np.uint8)
     base = out[0]
     base[:, :] = fill
+    masked = known.shape[0] > 0
     for r in range(ny):
         for c in range(nx):
+            if masked and not known[r, c]:
+                base[r + pad, c + pad] = unknown_fill
+                continue
             v = math.ceil(np.float64(prob[r, c]) * 255.0)
             base[r + pad, c + pad] = 0 if v < 0.0 else (255 if v > 255.0 else int(v))
     H, W = base.shape
@@ -91,12 +97,17 @@ def _pyramid_reference(prob: np.ndarray, levels: int, p_min: float) -> np.ndarra
     return np.stack(out)
 
 
-def precompute_pyramid(prob: np.ndarray, levels: int, p_min: float) -> tuple[np.ndarray, int]:
+def precompute_pyramid(prob: np.ndarray, levels: int, p_min: float,
+                       known: np.ndarray | None = None) -> tuple[np.ndarray, int]:
     """Max-pooled grids ``(levels, ny + 2 pad, nx + 2 pad)`` uint8 (``ceil(255 p)``) and ``pad``.
 
-    Level ``h`` holds ``max(prob[r:r + 2^h, c:c + 2^h])`` (padded with ``p_min``).
+    Level ``h`` holds ``max(prob[r:r + 2^h, c:c + 2^h])`` (padded with ``p_min``). With a
+    ``known`` mask, the pyramid of ``np.where(known, prob, np.float32(p_min))`` (unknown cells
+    at the float32 ``p_min``, as that array would hold them) without building that array.
     """
-    out, pad = _pyramid(np.ascontiguousarray(prob), int(levels), np.uint8(quantise(p_min)))
+    mask = np.zeros((0, 0), dtype=np.bool_) if known is None else np.ascontiguousarray(known)
+    out, pad = _pyramid(np.ascontiguousarray(prob), int(levels), np.uint8(quantise(p_min)),
+                        mask, np.uint8(quantise(np.float32(p_min))))
     return out, int(pad)
 
 

@@ -1,6 +1,7 @@
 """The issue-#19 speed-ups compute the same numbers as the computations they replace: the
-pyramid and the submap's probability cache (graph), the hill climb that skips the move back, the
-likelihood without the score, and the resampled twins' shared match and map update (rbpf)."""
+pyramid and the submap's probability cache (graph); the hill climb that skips the move back,
+the likelihood without the score and stopped once beaten, and the resampled twins' shared
+match and map update (rbpf)."""
 
 from __future__ import annotations
 
@@ -31,6 +32,10 @@ def test_pyramid_equals_numpy_max_pooling() -> None:
             pyr, pad = precompute_pyramid(prob, levels, 0.12)
             assert pad == 2 ** (levels - 1)
             np.testing.assert_array_equal(pyr, _pyramid_reference(prob, levels, 0.12))
+            known = rng.random(shape) < 0.6
+            masked, _ = precompute_pyramid(prob, levels, 0.12, known)
+            np.testing.assert_array_equal(masked, _pyramid_reference(
+                np.where(known, prob, np.float32(0.12)), levels, 0.12))
 
 
 def _climb_reference(table, pool, start, pts, back, kx, lin, ang, n_ref):  # type: ignore[no-untyped-def]
@@ -81,7 +86,13 @@ def test_hill_climb_and_likelihood_equal_the_old_computation() -> None:
                                 math.radians(3.0), 3)
         assert np.array_equal(got[0], want[0]) and got[1] == want[1]
         _, lik = score_and_likelihood(maps.tables[0], maps.pool, start, pts, back, *kx)
-        assert _evaluate(maps.tables[0], maps.pool, start, pts, back, *kx, False) == (0.0, lik)
+        assert _evaluate(maps.tables[0], maps.pool, start, pts, back, *kx, False, 0.0,
+                         -np.inf) == (0.0, lik)
+        for beat in (lik - 1.0, lik - 1e-12, lik, lik + 0.5):  # stopped early only when beaten
+            _, part = _evaluate(maps.tables[0], maps.pool, start, pts, back, *kx, False, 0.25,
+                                beat)
+            assert (part + 0.25 > beat) == (lik + 0.25 > beat) and part >= lik
+            assert part == lik or part + 0.25 <= beat
 
 
 def test_twins_share_match_proposal_and_map_update() -> None:
