@@ -93,7 +93,7 @@ class ProbabilityGrid:
                                           for p in (pad_r0, pad_r1, pad_c0, pad_c1))
         pad = ((pad_r0, pad_r1), (pad_c0, pad_c1))
         self.log_odds = np.pad(self.log_odds, pad)
-        self.prob = np.pad(self.prob, pad, constant_values=occupancy_probability(np.float32(0)))
+        self.prob = np.pad(self.prob, pad, constant_values=0.5)  # = occupancy_probability(0)
         self.stamp = np.pad(self.stamp, pad, constant_values=-1)
         self.known = np.pad(self.known, pad)
         self.origin_xy = self.origin_xy - np.array([pad_c0, pad_r0]) * res

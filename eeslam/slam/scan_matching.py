@@ -107,7 +107,7 @@ def precompute_pyramid(prob: np.ndarray, levels: int, p_min: float,
     """
     mask = np.zeros((0, 0), dtype=np.bool_) if known is None else np.ascontiguousarray(known)
     out, pad = _pyramid(np.ascontiguousarray(prob), int(levels), np.uint8(quantise(p_min)),
-                        mask, np.uint8(quantise(np.float32(p_min))))
+                        mask, np.uint8(quantise(float(np.float32(p_min)))))
     return out, int(pad)
 
 
