@@ -144,7 +144,7 @@ AGENT_RULES: tuple[Rule, ...] = (
     _count("agent.plateau_steps", 1, 10**9, nullable=True),
     _pos("agent.speed_m_s", 10.0), _count("agent.n_laps", 1, 1000),
     _pos("agent.planner_frequency_hz", 1000.0), _nonneg("agent.progress_timeout_s"),
-    _count("agent.obs.n_scan", 1, 100_000), _count("agent.obs.map_crop_cells", 1, 4096),
+    _count("agent.obs.n_scan", 1, 100_000), _count("agent.obs.map_crop_cells", 0, 4096),
     _pos("agent.obs.map_crop_resolution_m", 100.0),
     _prob("agent.obs.unknown_value", closed=True),
     Rule("agent.obs.too_close", "str", choices=("open", "blocked")),

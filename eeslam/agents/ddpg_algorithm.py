@@ -89,7 +89,10 @@ class DdpgAlgorithm:
         return self.agent.n_updates
 
     def _pre(self, obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        if self._cache is not None and self._cache[0] is obs:   # the batch act() just saw
+        """``preprocess_obs(obs)``, computed once per batch: act() then observe() read the same
+        ``obs``, and observe()'s ``next_obs`` is the next act()'s ``obs`` (the harness passes the
+        very object on; a batch with finished episodes is another object and is recomputed)."""
+        if self._cache is not None and self._cache[0] is obs:
             return self._cache[1]
         p = preprocess_obs(obs, self.cfg.net)
         self._cache = (obs, p)
@@ -108,7 +111,7 @@ class DdpgAlgorithm:
                 done: np.ndarray) -> None:
         pnext = preprocess_obs(next_obs, self.cfg.net)
         self.rb.add(self._pre(obs), pnext, actions, rewards, terminated)
-        self._cache = None
+        self._cache = (next_obs, pnext)  # the next act() sees this batch (when no episode ended)
         self.noise.reset(done)
 
     def update(self, global_step: int) -> dict[str, float]:

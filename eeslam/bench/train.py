@@ -9,7 +9,11 @@ of its training config, with :func:`~eeslam.training.harness.train_run`:
   step, the same networks and settings otherwise;
 * ``train_steps_per_s_worker_collector``: the same with ``collector: worker`` (the envs
   stepped in a forked process while the learner updates);
-* ``env_only_steps_per_s``: the batched envs under random actions, no learning (the ceiling).
+* ``env_only_steps_per_s``: the batched envs under random actions, no learning (the ceiling);
+* ``*_loop``: the same runs' rate between checkpoints (the summary's ``loop_env_steps_per_s``:
+  the final checkpoint, which writes the whole prefilled replay, left out). A short run pays
+  that write and the first reset once; a long run pays a checkpoint every
+  ``checkpoint_every_steps``, so the ``_loop`` figure is the one a long run sees between them.
 
 Every learner starts with its replay already holding ``buffer_size`` (capped at 10^5 here)
 transitions, as late in a long run: sampling from a near-empty buffer flatters it.
@@ -58,8 +62,9 @@ def _setup(agent: str) -> tuple[Any, Any, dict[str, Any], dict[str, Any]]:
 
 
 def _measure(agent: str, num_envs: int | None, utd: float | None, env_steps: int,
-             collector: str = "inline") -> float:
-    """Env steps/s of ``train_run`` over ``env_steps`` steps (updates from step 256 on)."""
+             collector: str = "inline") -> tuple[float, float]:
+    """Env steps/s of ``train_run`` over ``env_steps`` steps (updates from step 256 on): over
+    the whole call, and between checkpoints (``loop_env_steps_per_s``)."""
     from hydra.utils import get_method
 
     from eeslam.training.harness import train_run
@@ -82,7 +87,7 @@ def _measure(agent: str, num_envs: int | None, utd: float | None, env_steps: int
     with tempfile.TemporaryDirectory() as tmp:
         s = train_run(envs, algo, knobs, Path(tmp), seed=0)
     envs.close()
-    return float(s["env_steps_per_s"])
+    return float(s["env_steps_per_s"]), float(s["loop_env_steps_per_s"])
 
 
 def _prefill(algo: Any, envs: Any, n: int) -> None:
@@ -123,19 +128,23 @@ def run(out: Path | None = None, env_steps: int = 3000, reference_env_steps: int
                               "env": "env2"}
     for agent in ("ddpg_bee", "d3qn_dopt"):
         _, knobs, _, _ = _setup(agent)
-        ours = _measure(agent, None, None, env_steps)
-        worker = _measure(agent, None, None, env_steps, "worker")
-        ref = _measure(agent, 1, 1.0, reference_env_steps)
+        ours, ours_loop = _measure(agent, None, None, env_steps)
+        worker, worker_loop = _measure(agent, None, None, env_steps, "worker")
+        ref, _ = _measure(agent, 1, 1.0, reference_env_steps)
         result[agent] = {
             "num_envs": knobs.num_envs, "updates_per_env_step": knobs.updates_per_env_step,
+            "shipped_collector": knobs.collector,
             "train_steps_per_s": round(ours, 1),
             "train_steps_per_s_worker_collector": round(worker, 1),
+            "train_steps_per_s_loop": round(ours_loop, 1),
+            "train_steps_per_s_worker_collector_loop": round(worker_loop, 1),
             "reference_steps_per_s": round(ref, 1),
             "env_only_steps_per_s": round(_env_only(agent, env_seconds), 1),
             "speedup_vs_reference": round(ours / ref, 3),
             "speedup_worker_vs_reference": round(worker / ref, 3),
             "target_steps_per_s": TARGETS[agent],
             "meets_target": max(ours, worker) >= TARGETS[agent],
+            "meets_target_loop": max(ours_loop, worker_loop) >= TARGETS[agent],
             "hours_for_6e6_steps": round(6e6 / max(ours, worker) / 3600, 2),
         }
     result["reference"] = ("CleanRL's loop: one env, one gradient update per env step, same "

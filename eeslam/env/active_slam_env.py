@@ -184,8 +184,9 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
             visited = self._visited
         if self._completeness >= cfg.phase_threshold:
             self._phase_exploit = True
+        occupancy = self.slam.occupancy() if cfg.map_crop_cells else None  # (a copy)
         self._obs = build_observation(scan.ranges_m, self.sim_cfg.range_max_m, self._prev_action,
-                                      self.slam.occupancy(), self.slam.pose, cfg,
+                                      occupancy, self.slam.pose, cfg,
                                       scan.too_close, visited, self._completeness,
                                       float(self._phase_exploit), self._layers)
         return self._obs

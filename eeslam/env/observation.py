@@ -11,6 +11,8 @@
   ``map_crop_resolution_m``; free 0, occupied 1, unknown (and outside the map) 0.5. Element
   ``[0, i, j]`` samples (nearest cell) the point at robot-frame coordinates
   ``x_fwd = (i + 0.5 - C/2) * res``, ``y_left = (j + 0.5 - C/2) * res`` of the pose estimate.
+  ``ObsConfig.map_crop_cells = 0``: no ``"map"`` at all (a scan-only state such as D3QN's; the
+  crop, which nothing would read, is not computed).
   With ``ObsConfig.map_channels`` set, ``(L, C, C)`` binary layers instead (free, occupied,
   unknown, frontier, visited; :mod:`eeslam.env.map_layers`), outside the map 0.
 * ``"global_map"`` ``(L + 1, g, g)`` (``global_cells > 0``): the whole map's layers max-pooled
@@ -39,6 +41,7 @@ class ObsConfig:
 
     n_scan: int = 180
     map_crop_cells: int = 64
+    """side of the ``"map"`` crop (cells); 0: no ``"map"`` in the observation"""
     map_crop_resolution_m: float = 0.1
     unknown_value: float = 0.5
     too_close: str = "open"
@@ -60,8 +63,11 @@ class ObsConfig:
 
         object.__setattr__(self, "map_channels", tuple(str(c) for c in self.map_channels))
         object.__setattr__(self, "extras", tuple(str(c) for c in self.extras))
-        if self.n_scan < 1 or self.map_crop_cells < 1 or not self.map_crop_resolution_m > 0:
-            raise ValueError("ObsConfig: n_scan, map_crop_cells and map_crop_resolution_m > 0")
+        if self.n_scan < 1 or self.map_crop_cells < 0 or not self.map_crop_resolution_m > 0:
+            raise ValueError("ObsConfig: n_scan and map_crop_resolution_m > 0, "
+                             "map_crop_cells >= 0")
+        if self.map_crop_cells == 0 and (self.map_channels or self.global_cells):
+            raise ValueError("ObsConfig: map_channels and global_cells need map_crop_cells > 0")
         if self.too_close not in ("open", "blocked"):
             raise ValueError(f"ObsConfig: too_close must be 'open' or 'blocked', got "
                              f"{self.too_close!r}")
@@ -83,9 +89,10 @@ def observation_space(cfg: ObsConfig) -> spaces.Dict:
         "scan": spaces.Box(0.0, 1.0, shape=(cfg.n_scan,), dtype=np.float32),
         "prev_action": spaces.Box(np.array([0.0, -1.0], dtype=np.float32),
                                   np.array([1.0, 1.0], dtype=np.float32), dtype=np.float32),
-        "map": spaces.Box(0.0, 1.0, shape=(max(len(cfg.map_channels), 1), c, c),
-                          dtype=np.float32),
     }
+    if c:
+        out["map"] = spaces.Box(0.0, 1.0, shape=(max(len(cfg.map_channels), 1), c, c),
+                                dtype=np.float32)
     if cfg.global_cells:
         g = cfg.global_cells
         out["global_map"] = spaces.Box(0.0, 1.0, shape=(len(cfg.map_channels) + 1, g, g),
@@ -157,7 +164,7 @@ def build_observation(
     ranges_m: np.ndarray,
     range_max_m: float,
     prev_action: np.ndarray,
-    occupancy: OccupancyGrid,
+    occupancy: OccupancyGrid | None,
     pose_est: Pose2D,
     cfg: ObsConfig,
     too_close: np.ndarray | None = None,
@@ -170,7 +177,8 @@ def build_observation(
     of beams nearer than the minimum range (used when ``cfg.too_close == "blocked"``),
     ``visited`` the bool grid of the path so far (the ``"visited"`` layer), ``completeness`` and
     ``phase`` the ``"extras"``; ``layers`` the caller's incremental layer grid (the env's; the
-    same observation as without it, computed from the cells that changed)."""
+    same observation as without it, computed from the cells that changed). ``occupancy`` may be
+    ``None`` when ``cfg.map_crop_cells == 0`` (no map is read)."""
     from eeslam.env.map_layers import crop_layers, global_view, layer_bits
 
     blocked = too_close if cfg.too_close == "blocked" else None
@@ -178,7 +186,11 @@ def build_observation(
         "scan": scan_observation(ranges_m, range_max_m, cfg.n_scan, blocked),
         "prev_action": np.asarray(prev_action, dtype=np.float32).reshape(2).copy(),
     }
-    if not cfg.map_channels:
+    if cfg.map_crop_cells == 0:                 # a scan-only state: no map to crop
+        pass
+    elif occupancy is None:
+        raise ValueError("build_observation: the map crop needs the occupancy grid")
+    elif not cfg.map_channels:
         out["map"] = map_crop(occupancy.data, occupancy.spec, pose_est, cfg.map_crop_cells,
                               cfg.map_crop_resolution_m, cfg.unknown_value)
     else:

@@ -13,6 +13,10 @@ the config, resets them with the same seeds and continues bit for bit; an interr
 boundaries loses only the steps since the last one, which the resumed run redoes identically.
 Nothing environment-side is pickled.
 
+**Throughput.** The summary's ``env_steps_per_s`` is over the call's whole wall time;
+``loop_env_steps_per_s`` leaves out the time spent at checkpoint boundaries and in validation
+(acting, stepping, storing and updates only: the rate between checkpoints of a long run).
+
 **Validation.** Every ``eval_every_steps`` the deterministic policy runs on the validation
 worlds (:mod:`eeslam.training.evaluate`); the best score's policy is kept as
 ``policy_best.pt``. ``policy.pt`` is the best by validation (the last one when no validation
@@ -90,6 +94,7 @@ class _Loop:
         self.credit = 0.0
         self.elapsed_base = 0.0
         self.t0 = time.perf_counter()
+        self.paused_s = 0.0          # wall seconds of this call in checkpoints and validation
         self.last_eval_step = -1
         self.best_score = -math.inf
         self.best_step = -1
@@ -195,10 +200,14 @@ def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, see
         logger.bar.update(n_env)
         if lp.global_step >= next_eval:
             next_eval += ev
+            pause = time.perf_counter()
             _validate(algo, eval_envs or [], knobs, logger, lp, out_dir)
+            lp.paused_s += time.perf_counter() - pause
         if lp.global_step >= next_ckpt or lp.global_step >= knobs.total_env_steps:
             next_ckpt = (lp.global_step // every + 1) * every
+            pause = time.perf_counter()
             obs = _boundary(envs, algo, logger, lp, out_dir, seed, wall)
+            lp.paused_s += time.perf_counter() - pause
     wall = time.perf_counter() - t0
     finished = lp.global_step >= knobs.total_env_steps
     if finished:
@@ -211,6 +220,7 @@ def _train_run(envs: Any, algo: Algorithm, knobs: TrainKnobs, out_dir: Path, see
     return {"global_step": lp.global_step, "episodes": logger.n_rows, "finished": finished,
             "stopped_by_time_box": stopped, "wall_s": round(wall, 3),
             "env_steps_per_s": (lp.global_step - step0) / max(wall, 1e-9),
+            "loop_env_steps_per_s": (lp.global_step - step0) / max(wall - lp.paused_s, 1e-9),
             "best_score": lp.best_score, "best_step": lp.best_step, "last_losses": losses,
             "updates": int(getattr(algo, "n_updates", 0)),
             "out_dir": str(out_dir)}

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pickle
 
 import numpy as np
+import pytest
 
 from eeslam.env.active_slam_env import ActiveSlamEnv
 from eeslam.env.vector import BatchActiveSlamEnv, stack_infos
@@ -81,3 +82,22 @@ def test_stack_infos_matches_gymnasium_add_info() -> None:
         return a.dtype == b.dtype and np.array_equal(a, b)
 
     assert same(want, got)
+
+
+def test_a_scan_only_observation_has_no_map_and_the_same_scan() -> None:
+    from eeslam.env.observation import ObsConfig
+
+    world = box_room_world(4.0, 3.0)
+    full = BatchActiveSlamEnv(2, world, max_episode_steps=5)
+    scan_only = BatchActiveSlamEnv(2, world, max_episode_steps=5,
+                                   obs_cfg=ObsConfig(map_crop_cells=0))
+    assert "map" not in scan_only.single_observation_space.spaces
+    a, b = full.reset(seed=4)[0], scan_only.reset(seed=4)[0]
+    for act in _acts(2, 7, 2):
+        assert set(b) == {"scan", "prev_action"}
+        for k in b:
+            np.testing.assert_array_equal(a[k], b[k])
+        (a, ra, *_), (b, rb, *_) = full.step(act), scan_only.step(act)
+        np.testing.assert_array_equal(ra, rb)
+    with pytest.raises(ValueError, match="map_crop_cells"):
+        ObsConfig(map_crop_cells=0, map_channels=("free",))
