@@ -29,10 +29,11 @@ def d_optimality(cov: np.ndarray, eig_floor: float = 1e-12) -> float:
     4.0
     """
     c = np.asarray(cov, dtype=np.float64)
-    if c.ndim != 2 or c.shape[0] != c.shape[1] or not np.all(np.isfinite(c)):
+    if c.ndim != 2 or c.shape[0] != c.shape[1] or not np.isfinite(c).all():
         raise ValueError(f"covariance must be a finite square matrix, got shape {c.shape}")
     eig = np.linalg.eigvalsh(0.5 * (c + c.T))
-    return float(np.exp(np.mean(np.log(np.maximum(eig, eig_floor)))))
+    # the mean as np.mean computes it (sum, then divide by the count), without its overhead
+    return float(np.exp(np.log(np.maximum(eig, eig_floor)).sum() / eig.shape[0]))
 
 
 def dopt_reward(cov: np.ndarray, collided: bool, eta: float, collision_reward: float,

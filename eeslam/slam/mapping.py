@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numba import njit
@@ -137,6 +137,18 @@ def _insert_scan(logodds, ros, stamp, mask, scan_id, x0, y0, c, s, ranges, cos_a
                         lfree)
 
 
+@lru_cache(maxsize=8)
+def beam_cos_sin(n_beams: int, angle_min_rad: float, angle_increment_rad: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """``(cos, sin)`` of :attr:`Scan.angles_rad` (read-only ``(n_beams,)`` float64), computed
+    once per lidar layout: every scan of a sensor has the same beam directions."""
+    a = Scan(np.zeros(n_beams), angle_min_rad, angle_increment_rad, 0.0, 1.0).angles_rad
+    out = np.cos(a), np.sin(a)
+    for arr in out:
+        arr.flags.writeable = False
+    return out
+
+
 def insert_scan_inplace(
     logodds: np.ndarray,
     ros: np.ndarray,
@@ -175,12 +187,13 @@ def insert_scan_inplace(
                    else scan.range_max_m) if cfg.insert_no_return else 0.0
     if not stamp.flags.c_contiguous or stamp.dtype != np.int32:
         raise ValueError("insert_scan_inplace: stamp must be a C-contiguous int32 array")
-    a = scan.angles_rad
+    cos_a, sin_a = beam_cos_sin(int(scan.ranges_m.shape[0]), float(scan.angle_min_rad),
+                                float(scan.angle_increment_rad))
     yaw = np.float64(pose.yaw_rad)  # NumPy's cos/sin, as transform_points
     return int(_insert_scan(
         logodds, ros, stamp, count_mask, np.int32(scan_id), float(pose.x_m), float(pose.y_m),
         float(np.cos(yaw)), float(np.sin(yaw)), np.asarray(scan.ranges_m, dtype=np.float64),
-        np.cos(a), np.sin(a), float(no_return_m), spec.origin_x_m, spec.origin_y_m,
+        cos_a, sin_a, float(no_return_m), spec.origin_x_m, spec.origin_y_m,
         spec.resolution_m, cfg.l_hit, cfg.l_miss, cfg.logodds_min, cfg.logodds_max,
         cfg.l_occupied, cfg.l_free))
 

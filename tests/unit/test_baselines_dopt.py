@@ -55,3 +55,14 @@ def test_reward_fn_plugin() -> None:
     assert r == pytest.approx(np.tanh(0.01 / 1e-4))
     assert terms["d_opt"] == pytest.approx(1e-4) and terms["dopt_reward"] == r
     assert fn(_ctx(np.eye(3), True))[0] == -100.0
+
+
+def test_d_optimality_is_bit_for_bit_the_textbook_formula() -> None:
+    """The leaner arithmetic (sum / n for np.mean) changes no bit of D."""
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        a = rng.standard_normal((3, 3)) * 10.0 ** rng.uniform(-4, 1)
+        cov = a @ a.T
+        sym = 0.5 * (cov + cov.T)
+        ref = float(np.exp(np.mean(np.log(np.maximum(np.linalg.eigvalsh(sym), 1e-12)))))
+        assert d_optimality(cov) == ref

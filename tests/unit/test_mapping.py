@@ -129,3 +129,12 @@ def test_beams_leaving_the_grid_stop_at_its_edge() -> None:
                         Pose2D(spec.origin_x_m + 0.01, spec.origin_y_m + 0.01, 0.3), scan, cfg)
     assert (lo < 0).sum() > 0.9 * lo.size  # the whole grid is cleared, nothing wrapped around
     assert np.array_equal(ros, logodds_to_ros(lo, 0.65, 0.196))
+def test_beam_directions_are_those_of_the_scan() -> None:
+    from eeslam.slam.mapping import beam_cos_sin
+    from eeslam.types import Scan
+
+    scan = Scan(np.ones(360), -np.pi, 2 * np.pi / 360, 0.12, 3.5)
+    cos_a, sin_a = beam_cos_sin(360, -np.pi, 2 * np.pi / 360)
+    assert np.array_equal(cos_a, np.cos(scan.angles_rad))
+    assert np.array_equal(sin_a, np.sin(scan.angles_rad))
+    assert not cos_a.flags.writeable and beam_cos_sin(360, -np.pi, 2 * np.pi / 360)[0] is cos_a
