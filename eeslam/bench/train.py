@@ -19,7 +19,8 @@ Every learner starts with its replay already holding ``buffer_size`` (capped at 
 transitions, as late in a long run: sampling from a near-empty buffer flatters it.
 
 ``speedup_vs_reference`` = ``train_steps_per_s / reference_steps_per_s``; ``meets_target``
-compares with the issue's targets (DDPG ≥ 1,200, D3QN ≥ 2,000 env steps/s on this 2-core CPU).
+compares with the issue's targets (DDPG ≥ 1,200, D3QN ≥ 2,000 env steps/s on this 2-core CPU),
+``meets_target_loop`` the ``_loop`` figures with them.
 Writes ``results/bench/train.json`` atomically and returns the dict. The machine is shared:
 numbers move with the load (``load_avg_1min`` before and after is recorded).
 """
