@@ -24,6 +24,10 @@ from eeslam.errors import EeslamInputError
 from eeslam.training.knobs import TrainKnobs
 from eeslam.training.safe_io import save_safe
 
+#: The observation keys this learner reads (its state is ``obs["scan"]`` min-pooled): the
+#: training envs then compute no map crop (:func:`eeslam.training.run.training_obs_config`).
+OBS_KEYS: tuple[str, ...] = ("scan",)
+
 
 @dataclass(frozen=True)
 class D3qnConfig:

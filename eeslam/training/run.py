@@ -17,6 +17,7 @@
 
 from __future__ import annotations
 
+import importlib
 import logging
 import shutil
 from pathlib import Path
@@ -89,11 +90,28 @@ def _env_cfg(cfg: DictConfig, extra: dict[str, Any]) -> DictConfig:
     return out
 
 
+def training_obs_config(cfg: DictConfig) -> Any:
+    """The observation settings of ``cfg`` (``build_obs_config``), less the map when the agent's
+    algorithm declares that it reads none: ``OBS_KEYS`` in the module of ``agent.algorithm``
+    (D3QN: ``("scan",)``). The crop would be computed every step and never read; leaving it out
+    changes no value the learner sees, and not the run's settings (its identity, its resume)."""
+    from dataclasses import replace
+
+    from eeslam.factory import build_obs_config
+
+    obs_cfg = build_obs_config(cfg)
+    path = str(cfg.agent.get("algorithm") or "") if cfg.get("agent") is not None else ""
+    keys = getattr(importlib.import_module(path.rsplit(".", 1)[0]), "OBS_KEYS", None) \
+        if "." in path else None
+    if keys is not None and not {"map", "global_map"} & set(keys):
+        obs_cfg = replace(obs_cfg, map_crop_cells=0, map_channels=(), global_cells=0)
+    return obs_cfg
+
+
 def build_envs(cfg: DictConfig, knobs: TrainKnobs) -> Any:
     """The ``num_envs`` batched training envs of ``cfg`` with the stop rules of ``knobs``."""
     from eeslam.env.vector import BatchActiveSlamEnv
     from eeslam.factory import (
-        build_obs_config,
         build_reward,
         build_sim_config,
         build_slam,
@@ -109,7 +127,7 @@ def build_envs(cfg: DictConfig, knobs: TrainKnobs) -> Any:
     sampler = plan_sampler(None if node is None else {str(k): v for k, v in node.items()}, world)
     return BatchActiveSlamEnv(
         knobs.num_envs, world, build_sim_config(cfg), build_slam(cfg),
-        build_reward(cfg), build_obs_config(cfg), max_episode_steps=knobs.max_episode_steps,
+        build_reward(cfg), training_obs_config(cfg), max_episode_steps=knobs.max_episode_steps,
         map_done_threshold=knobs.map_done_threshold,
         random_start_clearance_m=knobs.random_start_clearance_m,
         plateau_steps=knobs.plateau_steps, plateau_min_gain=knobs.plateau_min_gain,
@@ -120,7 +138,6 @@ def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]
     """One env per validation world (never Env-1/2/3: refused by name)."""
     from eeslam.env.active_slam_env import ActiveSlamEnv
     from eeslam.factory import (
-        build_obs_config,
         build_reward,
         build_sim_config,
         build_slam,
@@ -137,7 +154,7 @@ def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]
         world = build_world(OmegaConf.create(node))
         out.append((name, ActiveSlamEnv(
             world, build_sim_config(cfg), build_slam(cfg), build_reward(cfg),
-            build_obs_config(cfg), max_episode_steps=knobs.eval_max_steps,
+            training_obs_config(cfg), max_episode_steps=knobs.eval_max_steps,
             map_done_threshold=knobs.eval_done_threshold, plateau_steps=knobs.plateau_steps,
             plateau_min_gain=knobs.plateau_min_gain)))
     return out

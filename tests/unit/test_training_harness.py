@@ -241,3 +241,19 @@ def test_the_learner_device_is_checked_where_the_knobs_enter() -> None:
         knobs_from({"device": "bogus"})
     for ok in ("auto", "cpu", "cuda", "cuda:1"):
         assert knobs_from({"device": ok})[0].device == ok
+
+
+def test_d3qn_training_envs_compute_no_map_and_ddpg_keeps_it() -> None:
+    """D3QN reads ``obs["scan"]`` only (``OBS_KEYS``): its training envs leave the map crop out,
+    with the config (the run's identity) untouched; DDPG's keep the map its network reads."""
+    from hydra import compose, initialize_config_dir
+
+    from eeslam.paths import CONF_DIR
+    from eeslam.training.run import training_obs_config
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        d3qn = compose("train", overrides=["agent=d3qn_dopt"])
+        ddpg = compose("train", overrides=["agent=ddpg_bee"])
+    assert d3qn.agent.get("obs") is None
+    assert training_obs_config(d3qn).map_crop_cells == 0
+    assert training_obs_config(ddpg).map_crop_cells == 64

@@ -15,10 +15,6 @@ plateau_steps: ${agent.train.plateau_steps}
 plateau_min_gain: ${agent.train.plateau_min_gain}
 trainer: eeslam.training.run.train
 algorithm: baselines.d3qn.algorithm.build
-obs:                               # the state is the scan alone (36 sectors of obs["scan"]), so the
-  _target_: eeslam.env.observation.ObsConfig   # env computes no map crop (nothing reads one)
-  n_scan: 180
-  map_crop_cells: 0
 train:
   total_env_steps: 1000000         # >= 10^6 (the paper's DDS curve spans ~4,000 episodes)
   num_envs: 8
