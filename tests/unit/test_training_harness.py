@@ -257,3 +257,29 @@ def test_d3qn_training_envs_compute_no_map_and_ddpg_keeps_it() -> None:
     assert d3qn.agent.get("obs") is None
     assert training_obs_config(d3qn).map_crop_cells == 0
     assert training_obs_config(ddpg).map_crop_cells == 64
+
+
+def test_worker_runs_are_the_same_through_shared_memory_and_the_pipe(tmp_path: Path) -> None:
+    """The toy env given an observation space goes through :class:`SharedObs`; the run (log and
+    weights) is the pipe's, bit for bit."""
+    from gymnasium import spaces
+
+    from eeslam.training.collector import WorkerEnvs
+
+    knobs = _knobs(collector="worker")
+    space = spaces.Dict({"scan": spaces.Box(0.0, 1.0, (180,), np.float32),
+                         "prev_action": spaces.Box(-1.0, 1.0, (2,), np.float32),
+                         "map": spaces.Box(0.0, 1.0, (1, 64, 64), np.float32)})
+    logs, weights = [], []
+    for shared in (True, False):
+        toy = ToyVecEnv(2, room_m=3.0)
+        toy.single_observation_space = space  # type: ignore[attr-defined]
+        envs = WorkerEnvs(toy, shared_obs=shared)
+        assert envs.uses_shared_memory is shared
+        algo = _ddpg()
+        train_run(envs, algo, knobs, tmp_path / str(shared), seed=1)
+        envs.close()
+        logs.append(_log(tmp_path / str(shared)))
+        weights.append(torch.cat([p.detach().flatten() for p in algo.agent.actor.parameters()]))
+    pd.testing.assert_frame_equal(logs[0], logs[1])
+    assert torch.equal(weights[0], weights[1])
