@@ -49,8 +49,11 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
     t_ref, p_ref = np.array([r.t_s for r in ref.records]), ref.odom_array()
     rel_path = d / "intel.relations"
     rel = read_relations(rel_path)
+    spec = spec_for_log(lg, 0.05, 35.0)
+    # warm-up on a throw-away backend: numba compiles (or loads its cache) outside the timing
+    run_on_log(build_backend(backend), lg, spec, max_scans=100, every=every)
     slam = build_backend(backend)
-    run = run_on_log(slam, lg, spec_for_log(lg, 0.05, 35.0), max_scans=max_scans, every=every)
+    run = run_on_log(slam, lg, spec, max_scans=max_scans, every=every)
 
     def score(r: Any) -> dict[str, Any]:
         try:
