@@ -205,6 +205,9 @@ def run(intel_max_scans: int | None = None, out_path: Path | None = None) -> dic
         res["intel_note"] = "shared Intel data not found"
     try:
         res.update(_env3_rates())
+        from eeslam.bench.slam_mc import env3_mc
+
+        res["env3_mc"] = env3_mc()
     except ImportError as exc:  # the simulator or world package is missing
         res["env3_note"] = f"skipped: {exc}"
     atomic_write_json(path, res)
