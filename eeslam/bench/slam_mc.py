@@ -33,28 +33,18 @@ def _record(world_name: str, seed: int) -> Any:
     return env.slam.recorded()
 
 
-def _backend(name: str) -> Any:
-    from hydra.utils import instantiate
-    from omegaconf import OmegaConf
-
-    from eeslam.paths import CONF_DIR
-
-    return instantiate(OmegaConf.load(CONF_DIR / "slam" / f"{name}.yaml"))
-
-
 def _dead_reckoning(run: Any) -> np.ndarray:
-    from eeslam.geometry import se2_compose
+    """``(T, 4)`` odometry integrated from the start pose (the first input's increment is 0)."""
+    from eeslam.slam.synthetic import odometry_path
 
-    pose = run.initial_pose.as_array()
-    rows = []
-    for inp in run.inputs:
-        pose = se2_compose(pose, inp.odom_delta.as_array())
-        rows.append((inp.t_s, *pose))
-    return np.array(rows, dtype=np.float64)
+    deltas = np.array([inp.odom_delta.as_array() for inp in run.inputs])
+    xyt = odometry_path(run.initial_pose.as_array(), deltas)
+    return np.column_stack([[inp.t_s for inp in run.inputs], xyt])
 
 
 def env3_mc(seeds: tuple[int, ...] = (0, 1, 2), world_name: str = "env3") -> dict[str, Any]:
     """APE RMSE (m, no alignment) per backend and seed, their means, CPU s per backend."""
+    from eeslam.cli.slam_bench import build_backend
     from eeslam.metrics.trajectory import trajectory_error
     from eeslam.slam.replay import replay
 
@@ -66,7 +56,7 @@ def env3_mc(seeds: tuple[int, ...] = (0, 1, 2), world_name: str = "env3") -> dic
         run = _record(world_name, seed)
         truth = run.true_trajectory()
         for name in ("graph", "rbpf"):
-            traj, cpu_s = replay(_backend(name), run)
+            traj, cpu_s = replay(build_backend(name), run)
             ape[name].append(trajectory_error(truth, traj).ape_rmse_m)
             cpu[name] += cpu_s
         ape["odometry"].append(trajectory_error(truth, _dead_reckoning(run)).ape_rmse_m)
