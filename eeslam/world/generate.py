@@ -180,7 +180,8 @@ def _corridor(length: float, width: float, cfg: LayoutConfig, rng: np.random.Gen
     cw = _snap(float(rng.uniform(*cfg.corridor_width_m)), res)
     side = cfg.room_min_side_m
     if width >= 2 * side + cw:
-        y0 = _snap(float(rng.uniform(side, width - side - cw)), res)
+        # max(): at width == 2 side + cw the difference can round below side
+        y0 = _snap(float(rng.uniform(side, max(side, width - side - cw))), res)
     elif width >= side + cw:
         y0 = 0.0 if rng.random() < 0.5 else width - cw
     else:

@@ -76,3 +76,15 @@ def test_config_group_names_each_plan() -> None:
     world = build_world(cfg.env)
     assert world.name == "gen_a40_s3"
     assert np.array_equal(world.occupied, generated_world(40, 3).occupied)
+
+
+def test_corridor_fits_an_outline_exactly_two_rooms_and_a_corridor_wide() -> None:
+    """6.0 m = 2 x 2.2 m rooms + a 1.6 m corridor: 6.0 - 2.2 - 1.6 rounds below 2.2, which
+    made ``rng.uniform`` raise (a training run died on such a draw)."""
+    import numpy as np
+
+    from eeslam.world.generate import LayoutConfig, _corridor
+
+    corridor, regions = _corridor(10.0, 6.0, LayoutConfig(), np.random.default_rng(3086), 0.05)
+    assert corridor is not None and 0.0 <= corridor.y0 < corridor.y1 <= 6.0
+    assert all(r.dy > 0 for r in regions)
