@@ -61,6 +61,15 @@ class RealTimeCsmOptions:
     translation_delta_cost_weight: float = 0.1  #: Cartographer's prior (tie-breaker)
     rotation_delta_cost_weight: float = 0.1
     unknown_probability: float = 0.12  #: never-observed cells in the search (= p_min)
+    # Rotation prior scaled to the increment (issue #19 sixth pass, docs/ASSUMPTIONS.md): the
+    # odometry's expected heading error over an increment of d m and |Δθ| rad, GMapping-style
+    # sigma = per_rad |Δθ| + per_m d (at least min_..._deg; the slopes are Intel's, measured
+    # against its corrected poses); the rotation delta cost weight becomes
+    # max(rotation_delta_cost_weight, 1 / (scale · sigma)). scale 0: Cartographer's fixed weight.
+    rotation_sigma_per_rad: float = 0.05
+    rotation_sigma_per_m: float = 0.075
+    min_rotation_sigma_deg: float = 0.25
+    rotation_sigma_scale: float = 10.0
 
 
 @dataclass(frozen=True)
@@ -147,8 +156,8 @@ class SolverOptions:
     min_nodes_between_solves: int = 0  #: > 0: also solve this many nodes after a loop closure
     local_sigmas: tuple[float, float, float] = (0.02, 0.02, 0.01)  #: m, m, rad
     loop_sigmas: tuple[float, float, float] = (0.01, 0.01, 0.005)  #: stiffer than local
-    robust_loss: str = "huber"
-    robust_k: float = 1.345
+    robust_loss: str = "cauchy"  #: issue #19 sixth pass (docs/ASSUMPTIONS.md)
+    robust_k: float = 5.0
 
 
 @dataclass(frozen=True)

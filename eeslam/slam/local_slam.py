@@ -40,6 +40,21 @@ def search_window(opts: RealTimeCsmOptions, odom_delta: np.ndarray) -> tuple[flo
     return lin, math.radians(min(ang_deg, opts.max_angular_search_window_deg))
 
 
+def delta_cost_weights(opts: RealTimeCsmOptions, odom_delta: np.ndarray) -> tuple[float, float]:
+    """Translation (1/m) and rotation (1/rad) delta cost weights of the real-time matcher for
+    the odometry increment ``odom_delta`` (3,): Cartographer's fixed weights, the rotation one
+    raised to ``1 / (scale · sigma)`` with ``sigma`` the increment's expected heading error
+    (``rotation_sigma_scale`` 0: fixed weights only)."""
+    w_t, w_r = opts.translation_delta_cost_weight, opts.rotation_delta_cost_weight
+    if opts.rotation_sigma_scale > 0:
+        d = math.hypot(float(odom_delta[0]), float(odom_delta[1]))
+        dth = abs(float(wrap_angle(odom_delta[2])))
+        sigma = max(opts.rotation_sigma_per_rad * dth + opts.rotation_sigma_per_m * d,
+                    math.radians(opts.min_rotation_sigma_deg))
+        w_r = max(w_r, 1.0 / (opts.rotation_sigma_scale * sigma))
+    return w_t, w_r
+
+
 def prior_weights(opts: RefinementOptions, dt_s: float, distance_m: float = 0.0
                   ) -> tuple[float, float]:
     """Translation and rotation prior weights for scans ``dt_s`` apart after ``distance_m`` of
@@ -110,8 +125,7 @@ class LocalSlam:
         if lin > 0 or ang > 0:
             pyr, pad = precompute_pyramid(raw, csm.levels, unknown, known)  # unknown: p_min
             m = branch_and_bound(pyr, pad, origin, g.resolution_m, pts, predicted, lin, ang,
-                                 0.0, unknown, csm.translation_delta_cost_weight,
-                                 csm.rotation_delta_cost_weight)
+                                 0.0, unknown, *delta_cost_weights(csm, odom_delta))
             if m is None or m.score < div.min_score:
                 self.n_diverged += 1
                 return predicted, True

@@ -186,6 +186,8 @@ def _bnb(pyr, disc, bounds, min_score, fill, dths, res, w_t, w_r):  # pragma: no
                 sc[m] = dc
                 sh[m] = top
                 pen = _penalty(dr, dc, step, dths[k], res, w_t, w_r)
+                if pen <= 0.0:  # the prior alone rules the block out (exp underflow)
+                    continue
                 sc_ = _score(pyr[top], disc[k], dr, dc, fill, min_score / pen)
                 if sc_ < 0:
                     continue
@@ -220,6 +222,8 @@ def _bnb(pyr, disc, bounds, min_score, fill, dths, res, w_t, w_r):  # pragma: no
                 if dr > bounds[k, 1] or dc > bounds[k, 3]:
                     continue
                 pen = _penalty(dr, dc, half, dths[k], res, w_t, w_r)
+                if pen <= 0.0:
+                    continue
                 s = _score(pyr[h - 1], disc[k], dr, dc, fill, best / pen)
                 if s < 0:
                     continue

@@ -27,6 +27,12 @@ real_time_csm:                  # window = rest + per-metre/per-radian part of t
   translation_delta_cost_weight: 0.1   # Cartographer real-time CSM prior (tie-breaker)
   rotation_delta_cost_weight: 0.1
   unknown_probability: 0.12     # never-observed cells in the search (= min_probability, as Cartographer)
+  # rotation weight raised to 1 / (scale x sigma), sigma = the increment's expected heading
+  # error (per_rad |dth| + per_m d: Intel's odometry, measured); scale 0: fixed weight only
+  rotation_sigma_per_rad: 0.05
+  rotation_sigma_per_m: 0.075
+  min_rotation_sigma_deg: 0.25
+  rotation_sigma_scale: 10.0
 refinement:                     # Eq. (13) least squares (Cartographer 2D weights at 10 Hz)
   occupied_space_weight: 1.0
   translation_weight: 10.0
@@ -77,8 +83,8 @@ solver:
   min_nodes_between_solves: 0   # >0: also solve this many nodes after a loop closure (0: Cartographer)
   local_sigmas: [0.02, 0.02, 0.01]   # m, m, rad: node-submap and node-node local constraints
   loop_sigmas: [0.01, 0.01, 0.005]   # loop closures stiffer than local (Cartographer weights them above)
-  robust_loss: huber
-  robust_k: 1.345
+  robust_loss: cauchy           # issue #19 sixth pass: bounded pull of aliased closures
+  robust_k: 5.0
 output:
   occupied_threshold: 0.55      # ROS output: p > this -> 100
   free_threshold: 0.45          # p < this -> 0, else -1
