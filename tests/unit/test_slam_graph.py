@@ -53,6 +53,24 @@ def test_scan_matching_recovers_known_offset() -> None:
     assert b is not None and abs(b.score - m.score) < 1e-6
 
 
+def test_a_prior_that_rules_out_every_other_rotation_keeps_the_predicted_heading() -> None:
+    # exp(-(w |dθ|)²) underflows to 0 off the predicted rotation: those blocks are skipped
+    # (no division by zero) and the match keeps the prediction's heading
+    rng = np.random.default_rng(1)
+    _, truth, _, scans = make_sequence(rng, laps=0.3)
+    g = _grid_from(scans[:10], truth[:10])
+    hits, _ = scan_to_points(scans[12], 3.5, 3.5)
+    guess = se2_compose(truth[12], np.array([0.1, 0.0, math.radians(4.0)]))
+    pyr, pad = precompute_pyramid(g.probability(), 5, g.p_min)
+    free = branch_and_bound(pyr, pad, g.origin_xy, 0.05, hits, guess, 0.3, math.radians(10),
+                            0.3, g.p_min)
+    held = branch_and_bound(pyr, pad, g.origin_xy, 0.05, hits, guess, 0.3, math.radians(10),
+                            0.3, g.p_min, 0.0, 1e6)
+    assert free is not None and abs(free.pose[2] - truth[12, 2]) < math.radians(1.5)
+    assert held is not None and held.pose[2] == pytest.approx(guess[2])
+    assert np.hypot(*(held.pose[:2] - guess[:2])) > 0.03  # translation still searched
+
+
 def _run(slam: GraphSlam, world, truth, deltas, scans) -> np.ndarray:
     slam.reset(world.spec, Pose2D.from_array(truth[0]), np.random.default_rng(0))
     traces = []

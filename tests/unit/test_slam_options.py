@@ -23,7 +23,7 @@ from eeslam.slam.graph_options import (
     options_to_dict,
     with_overrides,
 )
-from eeslam.slam.local_slam import prior_weights, search_window
+from eeslam.slam.local_slam import delta_cost_weights, prior_weights, search_window
 from eeslam.slam.rbpf import RbpfSlam
 from eeslam.slam.rbpf_options import RbpfOptions, rbpf_options_from_mapping, rbpf_options_to_dict
 
@@ -96,6 +96,24 @@ def test_prior_weights_fall_with_elapsed_time_and_distance() -> None:
     assert prior_weights(o, 0.1, 0.8)[0] == pytest.approx(o.translation_weight / 2)
     off = RefinementOptions(prior_reference_period_s=0.0, prior_reference_distance_m=0.0)
     assert prior_weights(off, 100.0, 100.0) == (off.translation_weight, off.rotation_weight)
+
+
+def test_rotation_prior_weight_follows_the_increments_expected_heading_error() -> None:
+    o = RealTimeCsmOptions()
+    step = np.array([0.02, 0.0, 0.0])  # 5 Hz at 0.1 m/s: the floor decides
+    w_t, w_r = delta_cost_weights(o, step)
+    assert w_t == o.translation_delta_cost_weight
+    assert w_r == pytest.approx(1.0 / (o.rotation_sigma_scale
+                                       * math.radians(o.min_rotation_sigma_deg)))
+    big = np.array([0.6, 0.2, 0.4])  # an Intel-like increment: a weak prior
+    sigma = o.rotation_sigma_per_rad * 0.4 + o.rotation_sigma_per_m * math.hypot(0.6, 0.2)
+    assert delta_cost_weights(o, big)[1] == pytest.approx(1.0 / (o.rotation_sigma_scale * sigma))
+    weights = [delta_cost_weights(o, np.array([d, 0.0, d]))[1] for d in (0.1, 0.5, 2.0, 50.0)]
+    assert weights == sorted(weights, reverse=True)  # more motion, weaker prior ...
+    assert weights[-1] == o.rotation_delta_cost_weight  # ... never below Cartographer's
+    off = RealTimeCsmOptions(rotation_sigma_scale=0.0)
+    assert delta_cost_weights(off, step) == (off.translation_delta_cost_weight,
+                                             off.rotation_delta_cost_weight)
 
 
 def test_keyword_sections_override_key_by_key() -> None:
