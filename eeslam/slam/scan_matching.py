@@ -149,13 +149,14 @@ def _score(grid, pts, dr, dc, fill, need):  # pragma: no cover
 
 @nb.njit(cache=True)
 def _penalty(dr, dc, w, dth, res, w_t, w_r):  # pragma: no cover
-    """``exp(-(w_t d + w_r |dθ|)²)`` with ``d`` (m) the smallest offset in the ``w``-cell block."""
+    """``exp(-(w_t d + w_r |dθ|)²)`` with ``d`` (m) the smallest offset in the ``w``-cell block,
+    at least 1e-300 (a strong prior must not underflow to 0: the bound divides by it)."""
     if w_t == 0.0 and w_r == 0.0:
         return 1.0
     er = 0 if dr <= 0 <= dr + w - 1 else min(abs(dr), abs(dr + w - 1))
     ec = 0 if dc <= 0 <= dc + w - 1 else min(abs(dc), abs(dc + w - 1))
     d = math.hypot(er, ec) * res
-    return math.exp(-((d * w_t + abs(dth) * w_r) ** 2))
+    return max(math.exp(-((d * w_t + abs(dth) * w_r) ** 2)), 1e-300)
 
 
 @nb.njit(cache=True)
@@ -186,8 +187,6 @@ def _bnb(pyr, disc, bounds, min_score, fill, dths, res, w_t, w_r):  # pragma: no
                 sc[m] = dc
                 sh[m] = top
                 pen = _penalty(dr, dc, step, dths[k], res, w_t, w_r)
-                if pen <= 0.0:  # the prior alone rules the block out (exp underflow)
-                    continue
                 sc_ = _score(pyr[top], disc[k], dr, dc, fill, min_score / pen)
                 if sc_ < 0:
                     continue
@@ -222,8 +221,6 @@ def _bnb(pyr, disc, bounds, min_score, fill, dths, res, w_t, w_r):  # pragma: no
                 if dr > bounds[k, 1] or dc > bounds[k, 3]:
                     continue
                 pen = _penalty(dr, dc, half, dths[k], res, w_t, w_r)
-                if pen <= 0.0:
-                    continue
                 s = _score(pyr[h - 1], disc[k], dr, dc, fill, best / pen)
                 if s < 0:
                     continue

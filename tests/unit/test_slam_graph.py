@@ -54,8 +54,8 @@ def test_scan_matching_recovers_known_offset() -> None:
 
 
 def test_a_prior_that_rules_out_every_other_rotation_keeps_the_predicted_heading() -> None:
-    # exp(-(w |dθ|)²) underflows to 0 off the predicted rotation: those blocks are skipped
-    # (no division by zero) and the match keeps the prediction's heading
+    # exp(-(w |dθ|)²) would underflow to 0 off the predicted rotation; the penalty's floor
+    # keeps the bound finite (no division by zero) and the match keeps the predicted heading
     rng = np.random.default_rng(1)
     _, truth, _, scans = make_sequence(rng, laps=0.3)
     g = _grid_from(scans[:10], truth[:10])
