@@ -106,6 +106,17 @@ def build_slam(cfg: DictConfig) -> Any:
     return _instantiate(cfg.get("slam"), "slam")
 
 
+def compose_config(overrides: Iterable[str] = (), config_name: str = "config") -> DictConfig:
+    """The packaged Hydra config ``config_name`` (``eeslam/conf``) with ``overrides``, composed
+    outside a Hydra app (benches, audits)."""
+    from hydra import compose, initialize_config_dir
+
+    from eeslam.paths import CONF_DIR
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose(config_name, overrides=list(overrides))
+
+
 def build_reward(cfg: DictConfig) -> Any:
     """Instantiate ``cfg.reward`` (a :class:`~eeslam.env.reward_base.RewardFn`)."""
     return _instantiate(cfg.get("reward"), "reward")

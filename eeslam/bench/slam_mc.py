@@ -16,16 +16,12 @@ import numpy as np
 
 
 def _record(world_name: str, seed: int) -> Any:
-    from hydra import compose, initialize_config_dir
-
-    from eeslam.factory import build_env, build_policy, build_world
-    from eeslam.paths import CONF_DIR
+    from eeslam.factory import build_env, build_policy, build_world, compose_config
     from eeslam.rollout import run_episode
     from eeslam.slam.replay import RecordingSlam
 
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose("config", overrides=["+experiment=paper", "method=MC", f"env={world_name}",
-                                           f"seed={seed}", "slam=oracle"])
+    cfg = compose_config(["+experiment=paper", "method=MC", f"env={world_name}", f"seed={seed}",
+                          "slam=oracle"])
     world = build_world(cfg.env)
     env = build_env(cfg, world=world)
     env.slam = RecordingSlam(env.slam)

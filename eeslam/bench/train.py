@@ -38,20 +38,18 @@ import numpy as np
 import torch
 from omegaconf import OmegaConf
 
-from eeslam.paths import CONF_DIR, REPO_ROOT
+from eeslam.paths import REPO_ROOT
 
 TARGETS = {"ddpg_bee": 1200.0, "d3qn_dopt": 2000.0}
 BENCH_BUFFER = 100_000
 
 
 def _setup(agent: str) -> tuple[Any, Any, dict[str, Any], dict[str, Any]]:
-    from hydra import compose, initialize_config_dir
-
+    from eeslam.factory import compose_config
     from eeslam.training.knobs import knobs_from
     from eeslam.training.run import ENV_NODES, _env_cfg
 
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose("train", overrides=[f"agent={agent}"])
+    cfg = compose_config([f"agent={agent}"], "train")
     node = OmegaConf.to_container(cfg.agent.train, resolve=True)
     assert isinstance(node, dict)
     extra = {k: node.pop(k) for k in ENV_NODES if k in node}

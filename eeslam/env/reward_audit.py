@@ -80,14 +80,10 @@ def handoff_terms(overrides: Sequence[str], handoff: float, horizon: int,
                   seed: int = 0) -> dict[str, Any]:
     """Drive FD to ``handoff`` completeness in the world of ``overrides``, then record the
     reward terms ``(T, 4)`` = ``[r1, r2', r3', completeness]`` of each behaviour."""
-    from hydra import compose, initialize_config_dir
+    from eeslam.factory import build_env, build_policy, compose_config
 
-    from eeslam.factory import build_env, build_policy
-    from eeslam.paths import CONF_DIR
-
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose("config", overrides=[*overrides, "method=FD", "slam=oracle", "reward=bee",
-                                           "max_steps=9000", "reward.tau=1.0", "reward.rho=1.0"])
+    cfg = compose_config([*overrides, "method=FD", "slam=oracle", "reward=bee", "max_steps=9000",
+                          "reward.tau=1.0", "reward.rho=1.0"])
     env, fd = build_env(cfg), build_policy(cfg)
     env.reset(seed=seed)
     fd.reset(env.world, np.random.default_rng(seed))

@@ -76,7 +76,6 @@ def replay(backend: SlamBackend, run: RecordedRun, finalize: bool = False
     c0 = time.process_time()
     for inp in run.inputs:
         backend.update(inp)
-    fin = getattr(backend, "finalize", None)
-    if finalize and fin is not None:
-        fin()
+    if finalize and hasattr(backend, "finalize"):
+        backend.finalize()
     return np.asarray(backend.trajectory(), dtype=np.float64), time.process_time() - c0

@@ -81,22 +81,6 @@ def _pyramid(prob, levels, fill, known, unknown_fill):  # pragma: no cover
     return out, pad
 
 
-def _pyramid_reference(prob: np.ndarray, levels: int, p_min: float) -> np.ndarray:
-    """The pyramid by NumPy max-pooling: the reference :func:`_pyramid` is tested against."""
-    pad = 2 ** (levels - 1)
-    base = np.pad(quantise(prob), pad, constant_values=quantise(p_min))
-    out = [base]
-    for h in range(1, levels):
-        w = 2 ** (h - 1)
-        cur = out[-1]
-        col = cur.copy()
-        col[:-w] = np.maximum(cur[:-w], cur[w:])
-        nxt = col.copy()
-        nxt[:, :-w] = np.maximum(col[:, :-w], col[:, w:])
-        out.append(nxt)
-    return np.stack(out)
-
-
 def precompute_pyramid(prob: np.ndarray, levels: int, p_min: float,
                        known: np.ndarray | None = None) -> tuple[np.ndarray, int]:
     """Max-pooled grids ``(levels, ny + 2 pad, nx + 2 pad)`` uint8 (``ceil(255 p)``) and ``pad``.

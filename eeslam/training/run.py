@@ -17,7 +17,7 @@
 
 from __future__ import annotations
 
-import importlib
+import inspect
 import logging
 import shutil
 from pathlib import Path
@@ -90,6 +90,17 @@ def _env_cfg(cfg: DictConfig, extra: dict[str, Any]) -> DictConfig:
     return out
 
 
+def algorithm_builder(cfg: DictConfig) -> Any:
+    """``cfg.agent.algorithm``'s build function (a dotted path); an import failure is an
+    :class:`EeslamInputError` naming the key."""
+    from hydra.utils import get_method
+
+    try:
+        return get_method(str(cfg.agent.algorithm))
+    except Exception as exc:  # noqa: BLE001 - hydra wraps import errors in several types
+        raise EeslamInputError(None, "agent.algorithm", f"cannot import: {exc}") from exc
+
+
 def training_obs_config(cfg: DictConfig) -> Any:
     """The observation settings of ``cfg`` (``build_obs_config``), less the map when the agent's
     algorithm declares that it reads none: ``OBS_KEYS`` in the module of ``agent.algorithm``
@@ -100,9 +111,8 @@ def training_obs_config(cfg: DictConfig) -> Any:
     from eeslam.factory import build_obs_config
 
     obs_cfg = build_obs_config(cfg)
-    path = str(cfg.agent.get("algorithm") or "") if cfg.get("agent") is not None else ""
-    keys = getattr(importlib.import_module(path.rsplit(".", 1)[0]), "OBS_KEYS", None) \
-        if "." in path else None
+    keys = (getattr(inspect.getmodule(algorithm_builder(cfg)), "OBS_KEYS", None)
+            if OmegaConf.select(cfg, "agent.algorithm") else None)
     if keys is not None and not {"map", "global_map"} & set(keys):
         obs_cfg = replace(obs_cfg, map_crop_cells=0, map_channels=(), global_cells=0)
     return obs_cfg
@@ -169,8 +179,6 @@ def device_of(knobs: TrainKnobs) -> torch.device:
 
 def train(cfg: DictConfig) -> dict[str, Any]:
     """Train ``cfg.agent`` with the shared harness; returns the summary dict."""
-    from hydra.utils import get_method
-
     torch.set_num_threads(1)
     node = OmegaConf.to_container(cfg.agent.get("train") or {}, resolve=True)
     if not isinstance(node, dict):
@@ -192,11 +200,7 @@ def train(cfg: DictConfig) -> dict[str, Any]:
 
         envs = WorkerEnvs(envs)
     eval_envs = build_eval_envs(ecfg, knobs)
-    try:
-        builder = get_method(str(cfg.agent.algorithm))
-    except Exception as exc:  # noqa: BLE001 - hydra wraps import errors in several types
-        raise EeslamInputError(None, "agent.algorithm", f"cannot import: {exc}") from exc
-    algo = builder(algo_node, knobs=knobs, envs=envs, seed=int(cfg.seed),
+    algo = algorithm_builder(cfg)(algo_node, knobs=knobs, envs=envs, seed=int(cfg.seed),
                    device=device_of(knobs))
     try:
         summary = train_run(envs, algo, knobs, out_dir, int(cfg.seed), eval_envs)

@@ -17,11 +17,27 @@ from eeslam.slam.rbpf_kernels import (
     propagate_particles,
     score_and_likelihood,
 )
-from eeslam.slam.scan_matching import _pyramid_reference, precompute_pyramid
+from eeslam.slam.scan_matching import precompute_pyramid, quantise
 from eeslam.slam.scan_points import scan_to_points, voxel_filter
 from eeslam.slam.synthetic import make_sequence
 from eeslam.slam.tiled_map import TiledMaps
 from eeslam.types import Pose2D
+
+
+def _pyramid_reference(prob: np.ndarray, levels: int, p_min: float) -> np.ndarray:
+    """The pyramid by NumPy max-pooling: the reference ``precompute_pyramid`` is tested against."""
+    pad = 2 ** (levels - 1)
+    base = np.pad(quantise(prob), pad, constant_values=quantise(p_min))
+    out = [base]
+    for h in range(1, levels):
+        w = 2 ** (h - 1)
+        cur = out[-1]
+        col = cur.copy()
+        col[:-w] = np.maximum(cur[:-w], cur[w:])
+        nxt = col.copy()
+        nxt[:, :-w] = np.maximum(col[:, :-w], col[:, w:])
+        out.append(nxt)
+    return np.stack(out)
 
 
 def test_pyramid_equals_numpy_max_pooling() -> None:
