@@ -81,20 +81,28 @@ class DdpgPolicy:
                 raise EeslamInputError(self.checkpoint, f"obs.{key}", f"trained on shape "
                                        f"{shapes[key]}, env gives {obs[key].shape}")
 
-    def act(self, inp: PolicyInput) -> Decision:
-        """``μ(s_t)`` for the observation in ``inp`` plus the phase label."""
-        self._check(inp.obs)
-        x = preprocess_obs(inp.obs, self.cfg.net)
+    def actor_action(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        """``μ(s)`` for one observation (float32 ``(2,)``)."""
+        self._check(obs)
+        x = preprocess_obs(obs, self.cfg.net)
         with torch.no_grad():
             t = {k: torch.from_numpy(v) for k, v in x.items()}
-            action = self.actor(t).numpy()[0].astype(np.float32)
-        if self._phase == "explore" and inp.completeness >= self.explore_threshold:
+            return self.actor(t).numpy()[0].astype(np.float32)  # type: ignore[no-any-return]
+
+    def phase_step(self, completeness: float) -> str | None:
+        """Advance the phase by one control step; the stop reason when the run is over."""
+        if self._phase == "explore" and completeness >= self.explore_threshold:
             self._phase = "exploit"
-        stop: str | None = None
         if self._phase == "exploit":
             self._exploit_steps += 1
             over = (self.exploit_max_steps is not None
                     and self._exploit_steps > self.exploit_max_steps)
-            if inp.completeness >= self.exploit_done_threshold or over:
-                stop = "exploit_done"
+            if completeness >= self.exploit_done_threshold or over:
+                return "exploit_done"
+        return None
+
+    def act(self, inp: PolicyInput) -> Decision:
+        """``μ(s_t)`` for the observation in ``inp`` plus the phase label."""
+        action = self.actor_action(inp.obs)
+        stop = self.phase_step(inp.completeness)
         return Decision(action=action, phase=self._phase, stop_reason=stop)

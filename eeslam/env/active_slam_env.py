@@ -173,23 +173,32 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
             return self.slam.known_count / self._mask_size  # type: ignore[attr-defined,no-any-return]
         return completeness(self.slam.occupancy(), self.mask, self.completeness_count)
 
-    def _observe(self, scan: Scan) -> dict[str, np.ndarray]:
+    def _track(self) -> None:
+        """What the state remembers every step, observed or not: the path, the phase."""
         cfg = self.obs_cfg
-        visited = None
         if "visited" in cfg.map_channels:           # the path so far, at the pose estimate
             spec = self.world.spec
             if self._visited is None or self._visited.shape != spec.shape:
                 self._visited = np.zeros(spec.shape, dtype=bool)
             mark_visited(self._visited, spec, self.slam.pose)
-            visited = self._visited
         if self._completeness >= cfg.phase_threshold:
             self._phase_exploit = True
+
+    def _observe(self, scan: Scan) -> dict[str, np.ndarray]:
+        cfg = self.obs_cfg
+        visited = self._visited if "visited" in cfg.map_channels else None
         occupancy = self.slam.occupancy() if cfg.map_crop_cells else None  # (a copy)
         self._obs = build_observation(scan.ranges_m, self.sim_cfg.range_max_m, self._prev_action,
                                       occupancy, self.slam.pose, cfg,
                                       scan.too_close, visited, self._completeness,
                                       float(self._phase_exploit), self._layers)
         return self._obs
+
+    def observe_now(self) -> dict[str, np.ndarray]:
+        """The observation of the current state (after steps taken with ``observe=False``)."""
+        if self._last is None:
+            raise RuntimeError("ActiveSlamEnv.observe_now called before reset")
+        return self._observe(self._last.scan)
 
     def _info(self, st: SimStep, terms: dict[str, float]) -> dict[str, Any]:
         return {"t_s": st.t_s, "pose_true": st.pose_true, "pose_est": self.slam.pose,
@@ -241,6 +250,7 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         self._path_xy = [(st.pose_true.x_m, st.pose_true.y_m)]
         if self.render_mode == "human":
             self.render()
+        self._track()
         return self._observe(st.scan), self._info(st, {})
 
     def step(
@@ -251,9 +261,13 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         return self.consume(self.sim.step(a), a)
 
     def consume(
-        self, st: SimStep, action: np.ndarray
+        self, st: SimStep, action: np.ndarray, observe: bool = True
     ) -> tuple[dict[str, np.ndarray], float, bool, bool, dict[str, Any]]:
-        """Finish a step from the simulator's result (used by the vector env too)."""
+        """Finish a step from the simulator's result (used by the vector env too).
+
+        ``observe=False`` skips building the observation (the previous one is returned): a
+        caller that looks only every few steps (:mod:`eeslam.agents.goal.env`) asks for it with
+        :meth:`observe_now`; the path and phase that the state holds are tracked either way."""
         if self._last is None:
             raise RuntimeError("ActiveSlamEnv.step called before reset")
         prev, pose_prev, m_prev = self._last, self.slam.pose, self._completeness
@@ -283,7 +297,9 @@ class ActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
                                    "map_done" if map_done else "plateau")
         elif truncated:
             info["termination"] = "step_limit"
-        return self._observe(st.scan), float(reward), terminated, bool(truncated), info
+        self._track()
+        obs = self._observe(st.scan) if observe else self._obs
+        return obs, float(reward), terminated, bool(truncated), info
 
     def _on_plateau(self) -> bool:
         """Advance the plateau reference; ``True`` when the stop rule fires."""

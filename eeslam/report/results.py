@@ -37,8 +37,9 @@ from eeslam.report.scoring import headline, read_scores
 log = logging.getLogger(__name__)
 
 PAPER_METHODS = ("MC", "FD", "DDS", "Ours")
-#: Methods whose runs carry the two phases of Table 4's "Ours Explor" / "Ours Exploit" rows.
-PHASED_METHODS = ("Ours",)
+#: Methods whose runs carry the two phases of Table 4's "Ours Explor" / "Ours Exploit" rows
+#: (the paper's agent and its hierarchical variant, which keeps the paper's two phases).
+PHASED_METHODS = ("Ours", "OursGoal")
 REQUIRED = ("path_length_m", "time_s", "completeness", "cost_j_per_m2")
 PHASE_KEYS = ("path_length_m", "time_s", "completeness", "cost_j_per_m2")
 PHASE_ROWS = {"Explor": "explore", "Exploit": "exploit"}

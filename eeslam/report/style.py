@@ -17,7 +17,7 @@ STYLE_PATH = Path(__file__).with_name("eeslam.mplstyle")
 FORMATS = ("png", "pdf")
 #: One colour per table row, the same in every figure.
 METHOD_COLOURS = {"MC": "tab:gray", "FD": "tab:green", "DDS": "tab:red", "Ours": "tab:blue",
-                  "SB3": "tab:purple"}
+                  "OursGoal": "tab:cyan", "SB3": "tab:purple"}
 #: map_server grey levels of the map key.
 MAP_KEY = (("free", 254), ("occupied", 0), ("unknown", 205))
 

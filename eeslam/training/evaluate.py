@@ -3,9 +3,11 @@
 Each validation world runs one episode from its own start pose (env reset seed 0), the policy
 acting with ``explore=False``, until collision, the completeness target ``eval_done_threshold``,
 the plateau stop rule of training, or ``eval_max_steps``. Logged per world: final completeness,
-time to the target (s; empty when not reached), collision, stall time (s of steps that added no
-known cell) and steps; the ``ALL`` row holds the means and the score
-``mean completeness - eval_collision_penalty × collision rate`` that picks the best checkpoint.
+time to the target (simulated s; empty when not reached), collision, stall time (s of steps that
+added no known cell) and control steps (an env whose step spans several control steps, such as
+the hierarchical variant's, says how many in ``info["control_steps"]``); the ``ALL`` row holds
+the means and the score ``mean completeness - eval_collision_penalty × collision rate`` that
+picks the best checkpoint.
 """
 
 from __future__ import annotations
@@ -39,23 +41,22 @@ def evaluate(algo: Algorithm, envs: list[tuple[str, Any]], collision_penalty: fl
 def _episode(algo: Algorithm, name: str, env: Any) -> dict[str, Any]:
     obs, info = env.reset(seed=0)
     target = float(env.map_done_threshold) if env.map_done_threshold is not None else math.inf
-    dt = float(env.sim_cfg.dt_s)
-    comp_prev, stall = float(info["completeness"]), 0
+    comp_prev, stall_s, t_prev = float(info["completeness"]), 0.0, float(info["t_s"])
     t_target: float | str = ""
     steps, collided, term = 0, False, "step_limit"
     while True:
         action = algo.act({k: np.asarray(v)[None] for k, v in obs.items()}, False, 0)[0]
         obs, _, terminated, truncated, info = env.step(action)
-        steps += 1
-        comp = float(info["completeness"])
-        stall += int(comp <= comp_prev)
-        comp_prev = comp
+        steps += int(info.get("control_steps", 1))
+        comp, t_s = float(info["completeness"]), float(info["t_s"])
+        stall_s += (t_s - t_prev) * (comp <= comp_prev)
+        comp_prev, t_prev = comp, t_s
         if t_target == "" and comp >= target:
-            t_target = round(steps * dt, 3)
+            t_target = round(t_s, 3)
         if terminated or truncated:
             collided = bool(info.get("collided", False))
             term = str(info.get("termination", term))
             break
     return {"world": name, "completeness": round(comp_prev, 6), "time_to_target_s": t_target,
-            "collided": int(collided), "stall_s": round(stall * dt, 3), "steps": steps,
+            "collided": int(collided), "stall_s": round(stall_s, 3), "steps": steps,
             "termination": term, "score": ""}

@@ -135,13 +135,33 @@ def build_envs(cfg: DictConfig, knobs: TrainKnobs) -> Any:
     if node is not None and not isinstance(node, dict):
         raise EeslamInputError(None, "agent.train.worlds", "must be a mapping or null")
     sampler = plan_sampler(None if node is None else {str(k): v for k, v in node.items()}, world)
-    return BatchActiveSlamEnv(
+    batch = BatchActiveSlamEnv(
         knobs.num_envs, world, build_sim_config(cfg), build_slam(cfg),
         build_reward(cfg), training_obs_config(cfg), max_episode_steps=knobs.max_episode_steps,
         map_done_threshold=knobs.map_done_threshold,
         random_start_clearance_m=knobs.random_start_clearance_m,
         plateau_steps=knobs.plateau_steps, plateau_min_gain=knobs.plateau_min_gain,
         world_sampler=sampler)
+    goal = goal_config(cfg)
+    if goal is None:
+        return batch
+    from eeslam.agents.goal.env import BatchGoalEnv
+
+    return BatchGoalEnv(batch, goal)
+
+
+def goal_config(cfg: DictConfig) -> Any:
+    """The hierarchical variant's low level (``agent.goal``), or ``None`` for an agent whose
+    action is the control command itself."""
+    node = OmegaConf.select(cfg, "agent.goal")
+    if node is None:
+        return None
+    from eeslam.agents.goal.driver import goal_config_of
+
+    data = OmegaConf.to_container(node, resolve=True)
+    if not isinstance(data, dict):
+        raise EeslamInputError(None, "agent.goal", "must be a mapping or null")
+    return goal_config_of({str(k): v for k, v in data.items()})
 
 
 def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]:
@@ -154,6 +174,7 @@ def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]
         build_world,
     )
 
+    goal = goal_config(cfg)
     out = []
     for i, node in enumerate(knobs.validation):
         name = str(node.get("name", f"world{i}"))
@@ -162,11 +183,16 @@ def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]
             raise EeslamInputError(None, f"agent.train.validation[{i}]",
                                    f"{name}: Env-1/2/3 are test worlds, not validation worlds")
         world = build_world(OmegaConf.create(node))
-        out.append((name, ActiveSlamEnv(
+        env: Any = ActiveSlamEnv(
             world, build_sim_config(cfg), build_slam(cfg), build_reward(cfg),
             training_obs_config(cfg), max_episode_steps=knobs.eval_max_steps,
             map_done_threshold=knobs.eval_done_threshold, plateau_steps=knobs.plateau_steps,
-            plateau_min_gain=knobs.plateau_min_gain)))
+            plateau_min_gain=knobs.plateau_min_gain)
+        if goal is not None:
+            from eeslam.agents.goal.env import GoalActiveSlamEnv
+
+            env = GoalActiveSlamEnv(env, goal)
+        out.append((name, env))
     return out
 
 

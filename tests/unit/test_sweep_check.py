@@ -159,4 +159,4 @@ def test_repository_thresholds_file_is_valid() -> None:
     doc = check.load_thresholds(check.DEFAULT_THRESHOLDS)
     assert {"ci", "paper"} <= set(doc["experiments"])
     ci = doc["experiments"]["ci"]["env1_v1"]
-    assert set(ci) == {"MC", "FD", "DDS", "Ours"}
+    assert set(ci) == {"MC", "FD", "DDS", "Ours", "OursGoal"}

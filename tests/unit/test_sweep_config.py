@@ -55,13 +55,14 @@ def test_paper_experiment_defaults_to_joblib_and_pairs_backends() -> None:
     assert cfg.hydra.launcher._target_.endswith("JoblibLauncher")
     assert cfg.experiment_name == "paper"
     params = cfg.hydra.sweeper.params
-    assert set(str(params.method).split(",")) == {"MC", "FD", "DDS", "Ours"}
+    assert set(str(params.method).split(",")) == {"MC", "FD", "DDS", "Ours", "OursGoal"}
     assert set(str(params.env).split(",")) == {"env1", "env2", "env3"}
     pairs = {m: yaml.safe_load((CONF / "method" / f"{m}.yaml").read_text())["defaults"]
-             for m in ("MC", "FD", "DDS", "Ours")}
+             for m in ("MC", "FD", "DDS", "Ours", "OursGoal")}
     slam = {m: next(d["override /slam"] for d in ds if "override /slam" in d)
             for m, ds in pairs.items()}
-    assert slam == {"MC": "graph", "FD": "rbpf", "DDS": "rbpf", "Ours": "graph"}
+    assert slam == {"MC": "graph", "FD": "rbpf", "DDS": "rbpf", "Ours": "graph",
+                    "OursGoal": "graph"}
 
 
 def test_method_choice_sets_agent_and_slam_and_cli_wins() -> None:

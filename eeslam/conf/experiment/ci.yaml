@@ -14,7 +14,7 @@ progress: false
 hydra:
   sweeper:
     params:
-      method: MC,FD,DDS,Ours
+      method: MC,FD,DDS,Ours,OursGoal
       env: env1_v1          # the v1 layout: the gate guards the harness, not the calibration
       seed: 0
       slam: oracle          # a sweep parameter wins over the method's paired backend
