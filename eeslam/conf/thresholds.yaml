@@ -29,8 +29,8 @@ experiments:
         completeness: {min: 0.85}      # (shipped DDPG/TD3 checkpoint v10, 10^6 steps, 1172 episodes)
         ssim: {min: 0.85}
         cost_j_per_m2.printed: {max: 20.0}
-      OursGoal:                        # measured 2026-12-20 (checkpoint of run goal_s0, 3·10⁴
-        completeness: {min: 0.95}      # goals): M 0.991, exploit_done at 24 s, SSIM 0.93, cost 1.2
+      OursGoal:                        # measured 2026-12-20 (seed 1 of the variant, goal 4·10⁴;
+        completeness: {min: 0.95}      # its README): M 0.990, exploit_done at 27 s, SSIM 0.93, cost 1.4
         ssim: {min: 0.85}
         cost_j_per_m2.printed: {max: 6.0}
   paper:                               # coarse sanity bounds for `eeslam-check results/paper`

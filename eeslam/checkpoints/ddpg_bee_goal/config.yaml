@@ -75,7 +75,7 @@ agent:
     learning_starts: 1000
     checkpoint_every_steps: 10000
     eval_every_steps: 10000
-    wall_time_s: 4800
+    wall_time_s: 6000
     collision_window: 100
     max_episode_steps: 1500
     worlds:
@@ -90,7 +90,7 @@ agent:
     log_every_updates: 200
     progress: true
     resume: true
-    ship_dir: pkg://eeslam/checkpoints/ddpg_bee_goal
+    ship_dir: null
     collector: worker
     device: auto
     validation:
@@ -179,8 +179,8 @@ reward:
   w_max_rad_s: 2.84
   tolerance_beams: 0
   too_close: blocked
-seed: 0
-run_dir: /work/runs/goal_s0
+seed: 1
+run_dir: /work/runs/goal_s1
 experiment: train
 method: OursGoal
 validation_worlds:
