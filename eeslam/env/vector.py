@@ -59,41 +59,16 @@ def stack_infos(infos: Sequence[dict[str, Any]]) -> dict[str, Any]:
     return out
 
 
-class BatchActiveSlamEnv(VectorEnv):  # type: ignore[type-arg]
-    """``num_envs`` robots in the same world (each with its own SLAM and reward copy).
-
-    Parameters are those of :class:`ActiveSlamEnv`; ``slam`` and ``reward`` are prototypes that
-    are deep-copied for every sub-environment.
-    """
+class SameStepBatch(VectorEnv):  # type: ignore[type-arg]
+    """What the batch envs share: the spaces of ``envs[0]``, stacking, a seeded reset and the
+    same-step autoreset of :meth:`finish` (subclasses say how ``envs`` are stepped)."""
 
     metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.SAME_STEP}
 
-    def __init__(
-        self,
-        num_envs: int,
-        world: World,
-        sim_cfg: SimConfig | None = None,
-        slam: SlamBackend | None = None,
-        reward: RewardFn | None = None,
-        obs_cfg: ObsConfig | None = None,
-        max_episode_steps: int = 2000,
-        map_done_threshold: float | None = None,
-        **env_kwargs: Any,
-    ) -> None:
-        if int(num_envs) < 1:
-            raise ValueError("num_envs must be >= 1")
-        self.num_envs = int(num_envs)
-        grid = build_cast_grid(world.occupied, world.spec)
-        mask = explorable_mask(world)
-        proto_slam = slam if slam is not None else OracleSlam()
-        self.envs = [
-            ActiveSlamEnv(world, sim_cfg, copy.deepcopy(proto_slam),
-                          copy.deepcopy(reward) if reward is not None else None, obs_cfg,
-                          max_episode_steps, map_done_threshold, cast_grid=grid, explorable=mask,
-                          **env_kwargs)
-            for _ in range(self.num_envs)
-        ]
-        first = self.envs[0]
+    def _adopt(self, envs: list[Any], world: World) -> None:
+        first = envs[0]
+        self.envs = envs
+        self.num_envs = len(envs)
         self.world = world
         self.sim_cfg = first.sim_cfg
         self.single_observation_space = first.observation_space
@@ -125,19 +100,17 @@ class BatchActiveSlamEnv(VectorEnv):  # type: ignore[type-arg]
             infos = self._add_info(infos, info, i)
         return self._stack(obs), infos
 
-    def step(
-        self, actions: np.ndarray
-    ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
-        low, high = self.single_action_space.low, self.single_action_space.high  # type: ignore[attr-defined]
-        acts = np.clip(np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 2), low, high)
-        sim_steps = step_batch([e.sim for e in self.envs], acts)
+    def finish(self, results: Sequence[tuple[Any, ...]]) -> tuple[
+            dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """Batch the per-env ``(obs, reward, terminated, truncated, info)`` of one step; an env
+        whose episode ended is reset, its terminal obs and info kept in ``final_obs`` /
+        ``final_info``."""
         rewards = np.zeros(self.num_envs, dtype=np.float64)
         terms = np.zeros(self.num_envs, dtype=np.bool_)
         truncs = np.zeros(self.num_envs, dtype=np.bool_)
         obs: list[dict[str, np.ndarray]] = []
         infos: list[dict[str, Any]] = []
-        for i, (env, st) in enumerate(zip(self.envs, sim_steps, strict=True)):
-            o, r, te, tr, info = env.consume(st, acts[i])
+        for i, (env, (o, r, te, tr, info)) in enumerate(zip(self.envs, results, strict=True)):
             rewards[i], terms[i], truncs[i] = r, te, tr
             if te or tr:
                 final = {"final_obs": o, "final_info": info}
@@ -146,3 +119,45 @@ class BatchActiveSlamEnv(VectorEnv):  # type: ignore[type-arg]
             obs.append(o)
             infos.append(info)
         return self._stack(obs), rewards, terms, truncs, stack_infos(infos)
+
+
+class BatchActiveSlamEnv(SameStepBatch):
+    """``num_envs`` robots in the same world (each with its own SLAM and reward copy).
+
+    Parameters are those of :class:`ActiveSlamEnv`; ``slam`` and ``reward`` are prototypes that
+    are deep-copied for every sub-environment.
+    """
+
+    def __init__(
+        self,
+        num_envs: int,
+        world: World,
+        sim_cfg: SimConfig | None = None,
+        slam: SlamBackend | None = None,
+        reward: RewardFn | None = None,
+        obs_cfg: ObsConfig | None = None,
+        max_episode_steps: int = 2000,
+        map_done_threshold: float | None = None,
+        **env_kwargs: Any,
+    ) -> None:
+        if int(num_envs) < 1:
+            raise ValueError("num_envs must be >= 1")
+        grid = build_cast_grid(world.occupied, world.spec)
+        mask = explorable_mask(world)
+        proto_slam = slam if slam is not None else OracleSlam()
+        self._adopt([
+            ActiveSlamEnv(world, sim_cfg, copy.deepcopy(proto_slam),
+                          copy.deepcopy(reward) if reward is not None else None, obs_cfg,
+                          max_episode_steps, map_done_threshold, cast_grid=grid, explorable=mask,
+                          **env_kwargs)
+            for _ in range(int(num_envs))
+        ], world)
+
+    def step(
+        self, actions: np.ndarray
+    ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        low, high = self.single_action_space.low, self.single_action_space.high  # type: ignore[attr-defined]
+        acts = np.clip(np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 2), low, high)
+        sim_steps = step_batch([e.sim for e in self.envs], acts)
+        return self.finish([env.consume(st, acts[i])
+                            for i, (env, st) in enumerate(zip(self.envs, sim_steps, strict=True))])

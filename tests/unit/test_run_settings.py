@@ -50,7 +50,8 @@ def test_cli_refuses_a_fractional_seed(tmp_path) -> None:
 
 
 @pytest.mark.parametrize("argv,needle", [
-    (["method=ours"], "Could not find 'method/ours' (available: DDS, FD, MC, Ours, OursGoal, none)"),
+    (["method=ours"],
+     "Could not find 'method/ours' (available: DDS, FD, MC, Ours, OursGoal, none)"),
     (["-m", "env=env1,nope"], "Could not find 'env/nope'"),
     (["nosuchkey=3"], "Could not override 'nosuchkey'"),
     (["seed=["], "no viable alternative"),

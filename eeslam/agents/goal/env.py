@@ -15,17 +15,14 @@ goal here; the episode length and the step limit stay in control steps.
 
 from __future__ import annotations
 
-import copy
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from gymnasium.vector import AutoresetMode, VectorEnv
-from gymnasium.vector.utils import batch_space, concatenate, create_empty_array
 
 from eeslam.agents.goal.driver import GoalConfig, GoalDriver
 from eeslam.env.active_slam_env import ActiveSlamEnv
-from eeslam.env.vector import BatchActiveSlamEnv, stack_infos
+from eeslam.env.vector import BatchActiveSlamEnv, SameStepBatch
 
 
 class GoalActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
@@ -69,53 +66,14 @@ class GoalActiveSlamEnv(gym.Env[dict[str, np.ndarray], np.ndarray]):
         return env.observe_now(), total, terminated, truncated, info
 
 
-class BatchGoalEnv(VectorEnv):  # type: ignore[type-arg]
+class BatchGoalEnv(SameStepBatch):
     """``GoalActiveSlamEnv`` over the copies of a :class:`BatchActiveSlamEnv` (shared world
     grids, one SLAM and reward copy per robot), stepped one after another."""
 
-    metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.SAME_STEP}
-
     def __init__(self, batch: BatchActiveSlamEnv, cfg: GoalConfig) -> None:
-        self.envs = [GoalActiveSlamEnv(e, cfg) for e in batch.envs]
-        self.num_envs = len(self.envs)
-        self.world = batch.world
-        self.sim_cfg = batch.sim_cfg
-        self.single_observation_space = batch.single_observation_space
-        self.single_action_space = batch.single_action_space
-        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.action_space = batch_space(self.single_action_space, self.num_envs)
-        self.render_mode = None
-        self._obs = create_empty_array(self.single_observation_space, n=self.num_envs)
-
-    def _stack(self, obs: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
-        self._obs = concatenate(self.single_observation_space, obs, self._obs)  # type: ignore[arg-type]
-        return copy.deepcopy(self._obs)  # type: ignore[arg-type,return-value]
-
-    def reset(self, *, seed: int | list[int | None] | None = None,
-              options: dict[str, Any] | None = None
-              ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
-        seeds = ([None if seed is None else seed + i for i in range(self.num_envs)]
-                 if seed is None or isinstance(seed, int) else list(seed))
-        if len(seeds) != self.num_envs:
-            raise ValueError(f"need {self.num_envs} seeds, got {len(seeds)}")
-        pairs = [e.reset(seed=s, options=options) for e, s in zip(self.envs, seeds, strict=True)]
-        return self._stack([o for o, _ in pairs]), stack_infos([i for _, i in pairs])
+        self._adopt([GoalActiveSlamEnv(e, cfg) for e in batch.envs], batch.world)
 
     def step(self, actions: np.ndarray
              ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         acts = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 2)
-        rewards = np.zeros(self.num_envs, dtype=np.float64)
-        terms = np.zeros(self.num_envs, dtype=np.bool_)
-        truncs = np.zeros(self.num_envs, dtype=np.bool_)
-        obs: list[dict[str, np.ndarray]] = []
-        infos: list[dict[str, Any]] = []
-        for i, env in enumerate(self.envs):
-            o, r, te, tr, info = env.step(acts[i])
-            rewards[i], terms[i], truncs[i] = r, te, tr
-            if te or tr:
-                final = {"final_obs": o, "final_info": info}
-                o, info = env.reset()
-                info = {**final, **info}
-            obs.append(o)
-            infos.append(info)
-        return self._stack(obs), rewards, terms, truncs, stack_infos(infos)
+        return self.finish([env.step(acts[i]) for i, env in enumerate(self.envs)])
