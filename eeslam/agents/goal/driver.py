@@ -74,11 +74,11 @@ def goal_config_of(node: dict[str, Any] | None) -> GoalConfig:
 
 def _known(node: dict[str, Any], cls: Any, where: str, drop: tuple[str, ...] = ()
            ) -> dict[str, Any]:
-    names = {f.name for f in fields(cls)} - set(drop)
-    bad = sorted(set(map(str, node)) - names - set(drop))
+    known = {f.name for f in fields(cls)}
+    bad = sorted(set(map(str, node)) - known)
     if bad:
-        raise EeslamInputError(None, f"{where}.{bad[0]}", f"unknown key; known: {sorted(names)}")
-    return {str(k): v for k, v in node.items() if str(k) in names}
+        raise EeslamInputError(None, f"{where}.{bad[0]}", f"unknown key; known: {sorted(known)}")
+    return {str(k): v for k, v in node.items() if str(k) in known - set(drop)}
 
 
 def goal_point(pose: Pose2D, action: np.ndarray, cfg: GoalConfig) -> tuple[float, float]:
