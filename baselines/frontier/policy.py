@@ -28,12 +28,18 @@ from typing import Any
 import numpy as np
 
 from baselines.planning.astar import dijkstra, path_from_parents
-from baselines.planning.costmap import CostmapConfig, cost_grid, known_free, nearest_cell
+from baselines.planning.costmap import (
+    CostmapConfig,
+    cost_grid,
+    known_free,
+    nearest_cell,
+    passable_cell_near,
+)
 from baselines.planning.dwa import DwaConfig
 from baselines.planning.follower import normalise, path_cells_to_xy
 from baselines.planning.frontier import Frontier, find_frontiers
 from baselines.planning.move_base import MoveBase, MoveBaseConfig
-from eeslam.geometry import in_bounds, world_to_cell
+from eeslam.geometry import world_to_cell
 from eeslam.policy import Decision, PolicyInput
 from eeslam.types import GridSpec
 from eeslam.world.base import World
@@ -139,7 +145,7 @@ class FrontierExplorer:
             self.min_frontier_size_m,
         )
         cost = cost_grid(occ, spec.resolution_m, self.costmap_cfg)
-        start = self._start_cell(cost, spec, xy)
+        start = passable_cell_near(cost, spec, xy)
         if start is None:
             return False
         dist, parent = dijkstra(cost, start)
@@ -173,14 +179,6 @@ class FrontierExplorer:
             return True
         return False
 
-    def _start_cell(
-        self, cost: np.ndarray, spec: GridSpec, xy: tuple[float, float]
-    ) -> tuple[int, int] | None:
-        r, c = world_to_cell(spec, np.array([xy[0]]), np.array([xy[1]]))
-        if not bool(in_bounds(spec, r, c)[0]):
-            return None
-        return nearest_cell(np.isfinite(cost), int(r[0]), int(c[0]))
-
     def _set_path(
         self, cells: np.ndarray, spec: GridSpec, xy: tuple[float, float], goal_xy: np.ndarray,
         new_goal: bool = False,
@@ -200,7 +198,7 @@ class FrontierExplorer:
         spec = inp.occupancy.spec
         xy = (inp.pose_est.x_m, inp.pose_est.y_m)
         cost = cost_grid(occ, spec.resolution_m, self.costmap_cfg)
-        start = self._start_cell(cost, spec, xy)
+        start = passable_cell_near(cost, spec, xy)
         if start is None:
             return False
         dist, parent = dijkstra(cost, start)

@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from eeslam.types import FREE, OCCUPIED, UNKNOWN
+from eeslam.geometry import in_bounds, world_to_cell
+from eeslam.types import FREE, OCCUPIED, UNKNOWN, GridSpec
 
 _FOUR = ndimage.generate_binary_structure(2, 1)
 
@@ -118,6 +119,16 @@ def nearest_cell(mask: np.ndarray, row: int, col: int) -> tuple[int, int] | None
     rows, cols = np.nonzero(mask)
     k = int(np.argmin((rows - row) ** 2 + (cols - col) ** 2))
     return int(rows[k]), int(cols[k])
+
+
+def passable_cell_near(cost: np.ndarray, spec: GridSpec, xy: tuple[float, float]
+                       ) -> tuple[int, int] | None:
+    """The passable (finite-cost) cell nearest to the robot at ``xy`` (it may stand inside the
+    inflation), or ``None`` when ``xy`` is off the grid."""
+    r, c = world_to_cell(spec, np.array([xy[0]]), np.array([xy[1]]))
+    if not bool(in_bounds(spec, r, c)[0]):
+        return None
+    return nearest_cell(np.isfinite(cost), int(r[0]), int(c[0]))
 
 
 def free_component(free: np.ndarray, row: int, col: int) -> np.ndarray:

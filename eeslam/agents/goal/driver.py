@@ -17,19 +17,25 @@ evaluation policy (:mod:`eeslam.agents.goal.policy`), so both see the same low l
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from baselines.planning.astar import astar, dijkstra, path_from_parents
-from baselines.planning.costmap import CostmapConfig, cost_grid, nearest_cell
+from baselines.planning.costmap import (
+    CostmapConfig,
+    cost_grid,
+    nearest_cell,
+    passable_cell_near,
+)
 from baselines.planning.dwa import DwaConfig
 from baselines.planning.follower import normalise, path_cells_to_xy
 from baselines.planning.move_base import MoveBase, MoveBaseConfig
 from eeslam.errors import EeslamInputError
-from eeslam.geometry import in_bounds, world_to_cell
+from eeslam.geometry import world_to_cell
 from eeslam.policy import PolicyInput
+from eeslam.slam.options import section_from_mapping
 from eeslam.types import GridSpec, Pose2D
 
 
@@ -60,25 +66,16 @@ class GoalConfig:
 
 def goal_config_of(node: dict[str, Any] | None) -> GoalConfig:
     """A :class:`GoalConfig` from the ``agent.goal`` mapping (nested ``costmap``, ``move_base``,
-    ``move_base.dwa``); an unknown key is an :class:`EeslamInputError` naming it."""
+    ``move_base.dwa``); an unknown key is an :class:`EeslamInputError` naming it
+    (:func:`~eeslam.slam.options.section_from_mapping`)."""
     data = dict(node or {})
+    costmap = section_from_mapping(CostmapConfig, data.pop("costmap", None) or {},
+                                   "agent.goal.costmap")
     mb = dict(data.pop("move_base", None) or {})
-    dwa = DwaConfig(**_known(mb.pop("dwa", None) or {}, DwaConfig, "agent.goal.move_base.dwa"))
-    return GoalConfig(**_known(data, GoalConfig, "agent.goal", drop=("costmap",)),
-                      costmap=CostmapConfig(**_known(data.get("costmap") or {}, CostmapConfig,
-                                                     "agent.goal.costmap")),
-                      move_base=MoveBaseConfig(**_known(mb, MoveBaseConfig,
-                                                        "agent.goal.move_base", drop=("dwa",)),
-                                               dwa=dwa))
-
-
-def _known(node: dict[str, Any], cls: Any, where: str, drop: tuple[str, ...] = ()
-           ) -> dict[str, Any]:
-    known = {f.name for f in fields(cls)}
-    bad = sorted(set(map(str, node)) - known)
-    if bad:
-        raise EeslamInputError(None, f"{where}.{bad[0]}", f"unknown key; known: {sorted(known)}")
-    return {str(k): v for k, v in node.items() if str(k) in known - set(drop)}
+    dwa = section_from_mapping(DwaConfig, mb.pop("dwa", None) or {}, "agent.goal.move_base.dwa")
+    move_base = replace(section_from_mapping(MoveBaseConfig, mb, "agent.goal.move_base"), dwa=dwa)
+    return replace(section_from_mapping(GoalConfig, data, "agent.goal"), costmap=costmap,
+                   move_base=move_base)
 
 
 def goal_point(pose: Pose2D, action: np.ndarray, cfg: GoalConfig) -> tuple[float, float]:
@@ -87,15 +84,6 @@ def goal_point(pose: Pose2D, action: np.ndarray, cfg: GoalConfig) -> tuple[float
     dist = cfg.goal_min_m + float(np.clip(a[0], 0.0, 1.0)) * (cfg.goal_max_m - cfg.goal_min_m)
     bearing = pose.yaw_rad + math.pi * float(np.clip(a[1], -1.0, 1.0))
     return pose.x_m + dist * math.cos(bearing), pose.y_m + dist * math.sin(bearing)
-
-
-def robot_cell(cost: np.ndarray, spec: GridSpec, xy: tuple[float, float]
-               ) -> tuple[int, int] | None:
-    """The passable cell nearest to the robot (it may stand inside the inflation)."""
-    r, c = world_to_cell(spec, np.array([xy[0]]), np.array([xy[1]]))
-    if not bool(in_bounds(spec, r, c)[0]):
-        return None
-    return nearest_cell(np.isfinite(cost), int(r[0]), int(c[0]))
 
 
 def snap_goal(cost: np.ndarray, spec: GridSpec, start: tuple[int, int],
@@ -138,10 +126,7 @@ class GoalDriver:
         self.n_goals += 1
         self.steps_since_goal = 0
         self.goal_xy = goal_point(inp.pose_est, action, self.cfg)
-        spec = inp.occupancy.spec
-        cost = cost_grid(inp.occupancy.data, spec.resolution_m, self.cfg.costmap)
-        xy = (inp.pose_est.x_m, inp.pose_est.y_m)
-        start = robot_cell(cost, spec, xy)
+        spec, cost, xy, start = self._plan_inputs(inp)
         snapped = None if start is None else snap_goal(cost, spec, start, self.goal_xy)
         if snapped is None:
             self.goal_cell, self.status = None, "unreachable"
@@ -154,12 +139,17 @@ class GoalDriver:
     def _path_xy(self, spec: GridSpec, xy: tuple[float, float], cells: np.ndarray) -> np.ndarray:
         return np.vstack([np.asarray(xy)[None, :], path_cells_to_xy(spec, cells)])
 
-    def _replan(self, inp: PolicyInput) -> None:
-        assert self.goal_cell is not None
+    def _plan_inputs(self, inp: PolicyInput) -> tuple[GridSpec, np.ndarray, tuple[float, float],
+                                                     tuple[int, int] | None]:
+        """The map's geometry, its inflated costmap, the robot's position and its cell."""
         spec = inp.occupancy.spec
         cost = cost_grid(inp.occupancy.data, spec.resolution_m, self.cfg.costmap)
         xy = (inp.pose_est.x_m, inp.pose_est.y_m)
-        start = robot_cell(cost, spec, xy)
+        return spec, cost, xy, passable_cell_near(cost, spec, xy)
+
+    def _replan(self, inp: PolicyInput) -> None:
+        assert self.goal_cell is not None
+        spec, cost, xy, start = self._plan_inputs(inp)
         self.last_plan_t = inp.t_s
         cells = np.zeros((0, 2), dtype=np.int64)
         if start is not None:
