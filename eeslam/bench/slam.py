@@ -1,6 +1,10 @@
 """SLAM benchmark: Intel figures of both backends (the full log and every 2nd scan; each beside
-raw odometry on the same scans, with a map PNG), GTSAM solves of standard pose graphs, per-scan
-update rates in simulated Env-3, and branch and bound vs brute-force matching.
+raw odometry on the same scans, with a map PNG; each once with the log as given and once with
+the laser's mounting estimated from the same scans, ``*_laser_calibrated``, and graph SLAM's
+calibrated figures over nine sub-millimetre changes of the mount,
+``intel_graph_every_*_perturbed``: how much a figure is the draw), GTSAM solves of standard
+pose graphs, per-scan update rates in simulated Env-3, and branch and bound vs brute-force
+matching.
 
 ``run() -> dict`` writes ``results/bench/slam.json`` atomically. ``ratio_vs_reference`` is the
 speed-up of branch-and-bound loop-closure matching over the brute-force correlative matcher
@@ -25,10 +29,12 @@ log = logging.getLogger(__name__)
 
 
 def _intel(backend: str, max_scans: int | None, every: int = 1,
-           map_png: Path | None = None) -> dict[str, Any]:
+           map_png: Path | None = None, laser_pose: np.ndarray | None = None) -> dict[str, Any]:
     """One backend on the Intel log (every ``every``-th scan): relations error (``nan`` when
     none survives the subsampling), APE against the corrected poses, scans/s, CPU s; raw
-    odometry's error and APE on the same scans as the reference; the map as a PNG."""
+    odometry's error and APE on the same scans as the reference; the map as a PNG. With
+    ``laser_pose`` the odometry increments are the laser's (``run_on_log``), the reference
+    odometry too."""
     from eeslam.cli.slam_bench import build_backend
     from eeslam.datasets.carmen import read_laser_log
     from eeslam.datasets.relations import read_relations
@@ -53,7 +59,7 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
     # warm-up on a throw-away backend: numba compiles (or loads its cache) outside the timing
     run_on_log(build_backend(backend), lg, spec, max_scans=100, every=every)
     slam = build_backend(backend)
-    run = run_on_log(slam, lg, spec, max_scans=max_scans, every=every)
+    run = run_on_log(slam, lg, spec, max_scans=max_scans, every=every, laser_pose=laser_pose)
 
     def score(r: Any) -> dict[str, Any]:
         try:
@@ -69,7 +75,7 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
               "n_match_failures"):
         if hasattr(slam, k):
             out[k] = int(getattr(slam, k))
-    odo = score(odometry_run(lg, max_scans, every))
+    odo = score(odometry_run(lg, max_scans, every, laser_pose))
     gm = score(odometry_run(ref, max_scans, every))  # the dataset's GMapping-corrected poses
     out["reference"] = ("raw odometry and the dataset's GMapping-corrected poses, on the same "
                         "scans")
@@ -80,6 +86,52 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
         write_map_png(slam.occupancy(), map_png)
         out["map_png"] = str(map_png.relative_to(REPO_ROOT) if map_png.is_relative_to(REPO_ROOT)
                              else map_png)
+    return out
+
+
+def _intel_laser_calibration(max_scans: int | None, every: int) -> Any:
+    """The laser's mounting estimated from the fed Intel scans alone (no ground truth;
+    :mod:`eeslam.slam.calibration`)."""
+    from eeslam.cli.slam_bench import build_backend
+    from eeslam.datasets.carmen import read_laser_log
+    from eeslam.slam.calibration import PRIOR_FREE_GRAPH, calibrate_laser_pose
+    from eeslam.slam.log_runner import spec_for_log
+
+    lg = read_laser_log(shared_data_path("intel_lab", "intel_scans_odom_abs_ts.json"))
+    return calibrate_laser_pose(build_backend("graph", PRIOR_FREE_GRAPH), lg,
+                                spec_for_log(lg, 0.05, 35.0), every, max_scans)
+
+
+def _intel_perturbed(max_scans: int | None, every: int, laser_pose: np.ndarray,
+                     n_each_side: int = 4, step_m: float = 1e-4) -> dict[str, Any]:
+    """How much graph SLAM's Intel figures depend on the draw: the calibrated run repeated with
+    the mount's x moved by ``k · step_m`` (k = −n … n; 0.1 mm steps, far below what the
+    calibration can resolve): relations error and APE per run, their median and maximum."""
+    from eeslam.cli.slam_bench import build_backend
+    from eeslam.datasets.carmen import read_laser_log
+    from eeslam.datasets.relations import read_relations
+    from eeslam.slam.log_runner import ape_vs_reference, run_on_log, score_relations, spec_for_log
+
+    d = shared_data_path("intel_lab")
+    lg = read_laser_log(d / "intel_scans_odom_abs_ts.json")
+    ref = read_laser_log(d / "intel_scans_corrected_abs_ts.json")
+    t_ref, p_ref = np.array([r.t_s for r in ref.records]), ref.odom_array()
+    rel = read_relations(d / "intel.relations")
+    spec = spec_for_log(lg, 0.05, 35.0)
+    errs, apes = [], []
+    for k in range(-n_each_side, n_each_side + 1):
+        lp = np.asarray(laser_pose, dtype=np.float64) + [k * step_m, 0.0, 0.0]
+        run = run_on_log(build_backend("graph"), lg, spec, max_scans=max_scans, every=every,
+                         laser_pose=lp)
+        apes.append(float(ape_vs_reference(run, t_ref, p_ref)["ape_rmse_m"]))
+        if every == 1:
+            errs.append(float(score_relations(run, rel, str(d), 0.01)["trans_error_mean_m"]))
+    out: dict[str, Any] = {"mount_x_steps_m": step_m, "runs": len(apes), "ape_rmse_m": apes,
+                           "ape_rmse_median_m": float(np.median(apes)),
+                           "ape_rmse_max_m": float(max(apes))}
+    if errs:
+        out.update(trans_error_mean_m=errs, trans_error_median_m=float(np.median(errs)),
+                   trans_error_max_m=float(max(errs)))
     return out
 
 
@@ -198,9 +250,15 @@ def run(intel_max_scans: int | None = None, out_path: Path | None = None) -> dic
     path = out_path or REPO_ROOT / "results" / "bench" / "slam.json"
     if shared_data_path("intel_lab", "intel.relations").is_file():
         for every in (1, 2):
+            cal = _intel_laser_calibration(intel_max_scans, every)
+            res[f"intel_laser_calibration_every_{every}"] = cal.summary()
             for b in ("graph", "rbpf"):
                 tag = f"intel_{b}" if every == 1 else f"intel_x{every}_{b}"
                 res[tag] = _intel(b, intel_max_scans, every, path.parent / f"slam_{tag}.png")
+                res[f"{tag}_laser_calibrated"] = _intel(b, intel_max_scans, every, None,
+                                                        cal.laser_pose)
+            res[f"intel_graph_every_{every}_perturbed"] = _intel_perturbed(
+                intel_max_scans, every, cal.laser_pose)
     else:
         res["intel_note"] = "shared Intel data not found"
     try:

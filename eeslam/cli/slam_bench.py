@@ -9,10 +9,13 @@ Example::
 Prints one JSON object (relations metric, timing, optional evo APE, and the same figures of raw
 odometry as the reference every backend must beat). ``--every 2`` feeds every 2nd scan (a
 sparser log; few relations survive, so score it by APE against ``--reference``).
-``--save-trajectory`` writes TUM (``evo_ape tum ref.tum est.tum`` reads it), ``--save-map`` a
-PNG of the final map. A tqdm bar on stderr counts the scans fed (shown on a terminal;
-``--progress``/``--no-progress`` force it on or off). Bad input: a message on stderr and exit
-status 2, no traceback.
+``--laser-pose auto`` estimates the laser's mounting in the odometry frame from the log itself
+(:mod:`eeslam.slam.calibration`; ``X,Y,YAW_DEG`` gives it, ``none``, the default, takes the
+laser to be at the odometry frame's origin); the estimate, trajectories and odometry reference
+are then the laser's. ``--save-trajectory`` writes TUM (``evo_ape tum ref.tum est.tum`` reads
+it), ``--save-map`` a PNG of the final map. A tqdm bar on stderr counts the scans fed (shown
+on a terminal; ``--progress``/``--no-progress`` force it on or off). Bad input: a message on
+stderr and exit status 2, no traceback.
 """
 
 from __future__ import annotations
@@ -131,6 +134,39 @@ def _checked_spec(lg: Any, res: float, args: argparse.Namespace) -> Any:
     return spec
 
 
+def _laser_pose(text: str) -> np.ndarray | str | None:
+    """``--laser-pose``: ``none``, ``auto`` or ``X,Y,YAW_DEG`` (metres, degrees)."""
+    if text in ("none", "auto"):
+        return None if text == "none" else text
+    parts = text.split(",")
+    try:
+        x, y, yaw = (float(v) for v in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected none, auto or X,Y,YAW_DEG, got {text!r}") from None
+    if not all(np.isfinite([x, y, yaw])):
+        raise argparse.ArgumentTypeError(f"not finite: {text!r}")
+    return np.array([x, y, np.radians(yaw)])
+
+
+def _resolve_laser_pose(args: argparse.Namespace, lg: Any, spec: Any
+                        ) -> tuple[np.ndarray | None, dict[str, Any]]:
+    """The laser pose to use and its JSON fields (``auto``: the log's own calibration)."""
+    lp = args.laser_pose
+    if lp is None:
+        return None, {}
+    if isinstance(lp, str):
+        from eeslam.slam.calibration import PRIOR_FREE_GRAPH, calibrate_laser_pose
+
+        try:
+            cal = calibrate_laser_pose(build_backend("graph", PRIOR_FREE_GRAPH), lg, spec,
+                                       every=args.every, max_scans=args.max_scans)
+        except ValueError as exc:
+            raise EeslamInputError(args.log, "laser_pose", str(exc)) from None
+        return cal.laser_pose, {"laser_pose": "auto", "laser_calibration": cal.summary()}
+    return lp, {"laser_pose": [float(lp[0]), float(lp[1]), float(np.degrees(lp[2]))]}
+
+
 def run(args: argparse.Namespace) -> dict[str, Any]:
     """Run one benchmark from parsed arguments; returns the JSON dict."""
     lg = read_laser_log(args.log, skip_bad_lines=args.skip_bad_lines)
@@ -138,15 +174,16 @@ def run(args: argparse.Namespace) -> dict[str, Any]:
     backend = build_backend(args.backend, _parse_overrides(args.param))
     res = float(getattr(backend, "res", args.resolution_m))
     spec = _checked_spec(lg, res, args)
+    laser_pose, laser_fields = _resolve_laser_pose(args, lg, spec)
     fed = _Progress(backend, len(subsample(lg, args.every, args.max_scans)), args.progress)
     try:
         runlog = run_on_log(fed, lg, spec, seed=args.seed, max_scans=args.max_scans,
-                            every=args.every)
+                            every=args.every, laser_pose=laser_pose)
     finally:
         fed.close()
-    odo = odometry_run(lg, args.max_scans, args.every)
+    odo = odometry_run(lg, args.max_scans, args.every, laser_pose)
     out: dict[str, Any] = {"backend": args.backend, "log": str(args.log),
-                           "relations": str(args.relations)}
+                           "relations": str(args.relations), **laser_fields}
     out.update(_scores(runlog, rel, args))
     out["skipped_lines"] = int(lg.skipped_lines + rel.skipped_lines)
     for k in ("n_loop_closures", "n_loop_searches", "n_resamples", "n_diverged",
@@ -202,6 +239,9 @@ def parser() -> argparse.ArgumentParser:
                    help="override a backend config value (YAML syntax), repeatable")
     p.add_argument("--every", type=number(1, 1e9, integer=True), default=1,
                    help="feed every N-th scan (N >= 1; odometry spans the skipped ones)")
+    p.add_argument("--laser-pose", type=_laser_pose, default=None, metavar="none|auto|X,Y,YAW_DEG",
+                   help="the laser's pose in the odometry frame: none (at its origin, the "
+                   "default), auto (estimated from the log, no ground truth) or given")
     p.add_argument("--save-trajectory", default=None,
                    help="write the estimate as TUM (t x y z qx qy qz qw), for evo_ape")
     p.add_argument("--save-map", default=None, help="write the final map as a PNG")

@@ -88,6 +88,10 @@ class RefinementOptions:
     prior_reference_period_s: float = 0.1  #: Cartographer's weights are for ~10 Hz scans
     prior_reference_distance_m: float = 0.0
     unknown_probability: float = 0.5  #: never-observed cells in the refinement
+    #: the translation prior's centre turns with half the heading correction of the real-time
+    #: match (an increment's heading error accrues along its path, so its translation points
+    #: half of it off); 0: at the odometry prediction (Cartographer)
+    arc_correction_fraction: float = 0.5
 
 
 @dataclass(frozen=True)

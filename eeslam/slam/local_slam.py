@@ -69,6 +69,19 @@ def prior_weights(opts: RefinementOptions, dt_s: float, distance_m: float = 0.0
     return opts.translation_weight * k, opts.rotation_weight * k
 
 
+def arc_corrected_translation(pose: np.ndarray, odom_delta: np.ndarray, heading_fix_rad: float,
+                              fraction: float) -> np.ndarray:
+    """Where ``pose ⊕ odom_delta`` lands (x, y) when the increment's translation is turned by
+    ``fraction · heading_fix_rad``: a heading error that accrued uniformly along the increment's
+    path turns its chord by half of it (``fraction`` 0.5); 0 gives the plain prediction."""
+    a = fraction * heading_fix_rad
+    c, s = math.cos(a), math.sin(a)
+    tx, ty = float(odom_delta[0]), float(odom_delta[1])
+    tx, ty = c * tx - s * ty, s * tx + c * ty
+    cp, sp = math.cos(float(pose[2])), math.sin(float(pose[2]))
+    return np.array([pose[0] + cp * tx - sp * ty, pose[1] + sp * tx + cp * ty])
+
+
 @dataclass(frozen=True)
 class LocalResult:
     """One scan through local SLAM: its local pose, whether it became a node (inserted), the
@@ -133,8 +146,12 @@ class LocalSlam:
         if iters == 0:
             return start, False
         w_t, w_r = prior_weights(ref, dt_s, math.hypot(odom_delta[0], odom_delta[1]))
-        # Cartographer: translation prior at the prediction, rotation prior at the CSM result
-        prior = np.array([predicted[0], predicted[1], start[2]])
+        # Cartographer: translation prior at the prediction, rotation prior at the CSM result;
+        # ours: the prediction's translation turned by a fraction of the heading correction
+        xy = arc_corrected_translation(self.pose, odom_delta,
+                                       float(wrap_angle(start[2] - predicted[2])),
+                                       ref.arc_correction_fraction)
+        prior = np.array([xy[0], xy[1], start[2]])
         prob = np.where(known, raw, np.float32(ref.unknown_probability))
         out = refine_pose(prob, origin, g.resolution_m, pts, start, prior,
                           ref.occupied_space_weight, w_t, w_r, iters, ref.unknown_probability)

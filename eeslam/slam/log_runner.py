@@ -20,6 +20,7 @@ from eeslam.datasets.relations import Relations, relation_errors
 from eeslam.errors import EeslamInputError
 from eeslam.geometry import se2_between
 from eeslam.slam.base import SlamBackend, SlamInput
+from eeslam.slam.calibration import to_laser_frame
 from eeslam.types import GridSpec, OccupancyGrid, Pose2D
 
 
@@ -56,13 +57,18 @@ def subsample(log: LaserLog, every: int, max_scans: int | None = None) -> list[A
 
 
 def run_on_log(backend: SlamBackend, log: LaserLog, spec: GridSpec, seed: int = 0,
-               max_scans: int | None = None, every: int = 1) -> LogRun:
+               max_scans: int | None = None, every: int = 1,
+               laser_pose: np.ndarray | None = None) -> LogRun:
     """Feed every ``every``-th laser record (odometry increment since the last fed record +
-    scan) to ``backend``; time the updates (wall and process CPU)."""
+    scan) to ``backend``; time the updates (wall and process CPU). With ``laser_pose``
+    (``[x_m, y_m, yaw_rad]`` of the laser in the odometry frame) the increments are the laser's
+    (:func:`~eeslam.slam.calibration.to_laser_frame`), so the trajectory is the laser's."""
     recs = subsample(log, every, max_scans)
     od = np.array([r.odom_pose.as_array() for r in recs])
     backend.reset(spec, Pose2D(0.0, 0.0, 0.0), np.random.default_rng(seed))
     deltas = se2_between(np.vstack([od[:1], od[:-1]]), od)
+    if laser_pose is not None:
+        deltas = to_laser_frame(deltas, laser_pose)
     t0 = time.perf_counter()
     c0 = time.process_time()
     for rec, d in zip(recs, deltas):
@@ -141,12 +147,16 @@ def finite_or_none(d: dict[str, Any]) -> dict[str, Any]:
             for k, v in d.items()}
 
 
-def odometry_run(log: LaserLog, max_scans: int | None = None, every: int = 1) -> LogRun:
-    """Raw odometry as a trajectory (in the frame of the first fed pose): the reference every
-    backend must beat on the same log."""
+def odometry_run(log: LaserLog, max_scans: int | None = None, every: int = 1,
+                 laser_pose: np.ndarray | None = None) -> LogRun:
+    """Raw odometry as a trajectory (in the frame of the first fed pose; the laser's with
+    ``laser_pose``, as :func:`run_on_log`): the reference every backend must beat on the same
+    log."""
     recs = subsample(log, every, max_scans)
     od = np.array([r.odom_pose.as_array() for r in recs])
     rel = se2_between(od[0], od)
+    if laser_pose is not None:
+        rel = to_laser_frame(rel, laser_pose)
     traj = np.column_stack([[r.t_s for r in recs], rel])
     dur = recs[-1].t_s - recs[0].t_s if recs else 0.0
     return LogRun(traj, 0.0, len(recs), float(dur), 0.0, every)

@@ -56,3 +56,57 @@ def test_loop_points_beyond_the_range_cap_are_dropped() -> None:
     capped.node_points = slam.node_points
     pts = capped._loop_points(3)
     assert pts.shape[0] == int((r <= 2.0).sum()) < far.shape[0]
+
+
+def test_arc_corrected_translation_turns_the_chord_by_half_the_heading_fix() -> None:
+    from eeslam.geometry import se2_compose
+    from eeslam.slam.local_slam import arc_corrected_translation
+
+    pose = np.array([1.0, 2.0, 0.3])
+    # a true arc: 2 m turning 0.4 rad has its chord 0.2 rad off the start heading; odometry
+    # that over-reports the turn by 0.1 rad puts the chord 0.25 rad off and the heading at 0.5
+    chord, phi, bias = 2.0 * np.sin(0.2) / 0.2, 0.4, 0.1
+    truth = se2_compose(pose, [chord * np.cos(phi / 2), chord * np.sin(phi / 2), phi])
+    odom = np.array([chord * np.cos((phi + bias) / 2), chord * np.sin((phi + bias) / 2),
+                     phi + bias])
+    assert np.allclose(arc_corrected_translation(pose, odom, -bias, 0.5), truth[:2])
+    assert np.allclose(arc_corrected_translation(pose, odom, -bias, 0.0),
+                       se2_compose(pose, odom)[:2])
+
+
+def test_local_slam_centres_its_translation_prior_on_the_arc_corrected_prediction() -> None:
+    # a prior so stiff that the translation lands on its centre: with odometry whose heading
+    # error accrues along the path (chord off by half of it), the matcher fixes the heading and
+    # the arc-corrected centre then holds the true translation, the plain one the odometry's
+    from eeslam.geometry import se2_between
+    from eeslam.sim.lidar import build_cast_grid, cast_rays
+    from eeslam.sim.testing import multi_room_world
+    from eeslam.slam.synthetic import loop_path
+    from eeslam.types import Scan
+
+    world = multi_room_world(0.05)
+    truth = loop_path(0.6, 1.0)
+    angles = np.radians(np.arange(180) - 90.0)
+    ranges = cast_rays(build_cast_grid(world.occupied, world.spec), truth, angles, 3.5)
+    true_d = se2_between(truth[:-1], truth[1:])
+    bias = 0.06                                        # rad per increment, accrued on the way
+    c, s = np.cos(bias / 2), np.sin(bias / 2)
+    odo = np.column_stack([c * true_d[:, 0] - s * true_d[:, 1],
+                           s * true_d[:, 0] + c * true_d[:, 1], true_d[:, 2] + bias])
+
+    def online_error(fraction: float) -> float:
+        slam = GraphSlam(with_overrides(GraphSlamOptions(), {
+            "refinement.arc_correction_fraction": fraction, "loop_search.min_score": 2.0,
+            "refinement.translation_weight": 1e4, "refinement.prior_reference_period_s": 0.0}))
+        slam.reset(world.spec, Pose2D.from_array(truth[0]), np.random.default_rng(0))
+        poses = [truth[0]]
+        for i, d in enumerate(odo):
+            scan = Scan(ranges[i + 1], -np.pi / 2, np.radians(1.0), 0.12, 3.5, float(i + 1))
+            slam.update(SlamInput(Pose2D.from_array(d), scan, scan.stamp_s))
+            poses.append(slam.pose.as_array())
+        err = se2_between(true_d, se2_between(np.array(poses[:-1]), np.array(poses[1:])))
+        return float(np.hypot(err[:, 0], err[:, 1]).mean())
+
+    plain, arc = online_error(0.0), online_error(0.5)
+    lateral = float(np.mean(np.hypot(*true_d[:, :2].T))) * np.sin(bias / 2)
+    assert plain > 0.7 * lateral and arc < 0.3 * plain, (arc, plain, lateral)

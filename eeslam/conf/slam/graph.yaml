@@ -42,6 +42,8 @@ refinement:                     # Eq. (13) least squares (Cartographer 2D weight
   prior_reference_distance_m: 0.0   # 0: the time term only
   unknown_probability: 0.5      # never-observed cells in the refinement: neutral, so a partial
                                 # overlap is not pulled into known space (ASSUMPTIONS)
+  arc_correction_fraction: 0.5  # translation prior turned by this x the CSM's heading fix
+                                # (heading error accrues along the path); 0: Cartographer
 divergence:
   max_refinement_exit_cells: 2.0   # refinement leaving the window: keep the CSM match
   max_refinement_exit_deg: 1.0
