@@ -13,10 +13,12 @@ speed-up of branch-and-bound loop-closure matching over the brute-force correlat
 
 from __future__ import annotations
 
+import functools
 import json
 import logging
 import math
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +30,33 @@ from eeslam.paths import REPO_ROOT, shared_data_path
 log = logging.getLogger(__name__)
 
 
+@dataclass(frozen=True)
+class _IntelInputs:
+    """The Intel log, its corrected poses (times, poses), relations and map grid."""
+
+    log: Any
+    corrected: Any
+    t_ref_s: np.ndarray
+    p_ref: np.ndarray
+    relations: Any
+    relations_path: Path
+    spec: Any
+
+
+@functools.cache
+def _intel_inputs() -> _IntelInputs:
+    from eeslam.datasets.carmen import read_laser_log
+    from eeslam.datasets.relations import read_relations
+    from eeslam.slam.log_runner import spec_for_log
+
+    d = shared_data_path("intel_lab")
+    lg = read_laser_log(d / "intel_scans_odom_abs_ts.json")
+    ref = read_laser_log(d / "intel_scans_corrected_abs_ts.json")
+    return _IntelInputs(lg, ref, np.array([r.t_s for r in ref.records]), ref.odom_array(),
+                        read_relations(d / "intel.relations"), d / "intel.relations",
+                        spec_for_log(lg, 0.05, 35.0))
+
+
 def _intel(backend: str, max_scans: int | None, every: int = 1,
            map_png: Path | None = None, laser_pose: np.ndarray | None = None) -> dict[str, Any]:
     """One backend on the Intel log (every ``every``-th scan): relations error (``nan`` when
@@ -36,8 +65,6 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
     ``laser_pose`` the odometry increments are the laser's (``run_on_log``), the reference
     odometry too."""
     from eeslam.cli.slam_bench import build_backend
-    from eeslam.datasets.carmen import read_laser_log
-    from eeslam.datasets.relations import read_relations
     from eeslam.errors import EeslamInputError
     from eeslam.slam.log_runner import (
         ape_vs_reference,
@@ -45,17 +72,11 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
         run_on_log,
         run_summary,
         score_relations,
-        spec_for_log,
         write_map_png,
     )
 
-    d = shared_data_path("intel_lab")
-    lg = read_laser_log(d / "intel_scans_odom_abs_ts.json")
-    ref = read_laser_log(d / "intel_scans_corrected_abs_ts.json")
-    t_ref, p_ref = np.array([r.t_s for r in ref.records]), ref.odom_array()
-    rel_path = d / "intel.relations"
-    rel = read_relations(rel_path)
-    spec = spec_for_log(lg, 0.05, 35.0)
+    inp = _intel_inputs()
+    lg, ref, spec = inp.log, inp.corrected, inp.spec
     # warm-up on a throw-away backend: numba compiles (or loads its cache) outside the timing
     run_on_log(build_backend(backend), lg, spec, max_scans=100, every=every)
     slam = build_backend(backend)
@@ -63,10 +84,10 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
 
     def score(r: Any) -> dict[str, Any]:
         try:
-            out = score_relations(r, rel, str(rel_path), 0.01)
+            out = score_relations(r, inp.relations, str(inp.relations_path), 0.01)
         except EeslamInputError:  # no relation left after subsampling
             out = {"relations_used": 0, "trans_error_mean_m": float("nan"), **run_summary(r)}
-        out.update(ape_vs_reference(r, t_ref, p_ref))
+        out.update(ape_vs_reference(r, inp.t_ref_s, inp.p_ref))
         return out
 
     out = score(run)
@@ -93,13 +114,11 @@ def _intel_laser_calibration(max_scans: int | None, every: int) -> Any:
     """The laser's mounting estimated from the fed Intel scans alone (no ground truth;
     :mod:`eeslam.slam.calibration`)."""
     from eeslam.cli.slam_bench import build_backend
-    from eeslam.datasets.carmen import read_laser_log
     from eeslam.slam.calibration import PRIOR_FREE_GRAPH, calibrate_laser_pose
-    from eeslam.slam.log_runner import spec_for_log
 
-    lg = read_laser_log(shared_data_path("intel_lab", "intel_scans_odom_abs_ts.json"))
-    return calibrate_laser_pose(build_backend("graph", PRIOR_FREE_GRAPH), lg,
-                                spec_for_log(lg, 0.05, 35.0), every, max_scans)
+    inp = _intel_inputs()
+    return calibrate_laser_pose(build_backend("graph", PRIOR_FREE_GRAPH), inp.log, inp.spec,
+                                every, max_scans)
 
 
 def _intel_perturbed(max_scans: int | None, every: int, laser_pose: np.ndarray,
@@ -108,24 +127,18 @@ def _intel_perturbed(max_scans: int | None, every: int, laser_pose: np.ndarray,
     the mount's x moved by ``k · step_m`` (k = −n … n; 0.1 mm steps, far below what the
     calibration can resolve): relations error and APE per run, their median and maximum."""
     from eeslam.cli.slam_bench import build_backend
-    from eeslam.datasets.carmen import read_laser_log
-    from eeslam.datasets.relations import read_relations
-    from eeslam.slam.log_runner import ape_vs_reference, run_on_log, score_relations, spec_for_log
+    from eeslam.slam.log_runner import ape_vs_reference, run_on_log, score_relations
 
-    d = shared_data_path("intel_lab")
-    lg = read_laser_log(d / "intel_scans_odom_abs_ts.json")
-    ref = read_laser_log(d / "intel_scans_corrected_abs_ts.json")
-    t_ref, p_ref = np.array([r.t_s for r in ref.records]), ref.odom_array()
-    rel = read_relations(d / "intel.relations")
-    spec = spec_for_log(lg, 0.05, 35.0)
+    inp = _intel_inputs()
     errs, apes = [], []
     for k in range(-n_each_side, n_each_side + 1):
         lp = np.asarray(laser_pose, dtype=np.float64) + [k * step_m, 0.0, 0.0]
-        run = run_on_log(build_backend("graph"), lg, spec, max_scans=max_scans, every=every,
-                         laser_pose=lp)
-        apes.append(float(ape_vs_reference(run, t_ref, p_ref)["ape_rmse_m"]))
+        run = run_on_log(build_backend("graph"), inp.log, inp.spec, max_scans=max_scans,
+                         every=every, laser_pose=lp)
+        apes.append(float(ape_vs_reference(run, inp.t_ref_s, inp.p_ref)["ape_rmse_m"]))
         if every == 1:
-            errs.append(float(score_relations(run, rel, str(d), 0.01)["trans_error_mean_m"]))
+            errs.append(float(score_relations(run, inp.relations, str(inp.relations_path),
+                                              0.01)["trans_error_mean_m"]))
     out: dict[str, Any] = {"mount_x_steps_m": step_m, "runs": len(apes), "ape_rmse_m": apes,
                            "ape_rmse_median_m": float(np.median(apes)),
                            "ape_rmse_max_m": float(max(apes))}
