@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from eeslam.geometry import se2_between, se2_compose
@@ -47,3 +49,32 @@ def odometry_path(start: np.ndarray, deltas: np.ndarray) -> np.ndarray:
     for d in deltas[1:]:
         out.append(se2_compose(out[-1], d))
     return np.array(out)
+
+
+def write_carmen_log(path: Path, odom: np.ndarray, ranges: np.ndarray, t0_s: float = 100.0,
+                     dt_s: float = 0.5) -> Path:
+    """A CARMEN log of ``FLASER`` lines: scan ``i`` (180 ranges, 1° apart from −90°; no-return
+    beams as ``81.83``, the Intel log's max reading) with odometry pose ``odom[i]`` at
+    ``t0_s + i · dt_s``."""
+    r = np.where(np.isfinite(ranges), ranges, 81.83)
+    lines = []
+    for i, (p, row) in enumerate(zip(odom, r)):
+        t = t0_s + dt_s * i
+        pose = f"{p[0]:.5f} {p[1]:.5f} {p[2]:.5f}"
+        lines.append(f"FLASER {len(row)} {' '.join(f'{v:.3f}' for v in row)} {pose} {pose} "
+                     f"{t:.6f} host {t:.6f}")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def write_relations(path: Path, poses: np.ndarray, pairs: list[tuple[int, int]],
+                    t0_s: float = 100.0, dt_s: float = 0.5) -> Path:
+    """Kümmerle relations (``t1 t2 dx dy dz droll dpitch dyaw``) between ``poses[i]`` and
+    ``poses[j]`` for each ``(i, j)`` of ``pairs``, on :func:`write_carmen_log`'s clock."""
+    rows = []
+    for i, j in pairs:
+        d = se2_between(poses[i], poses[j])
+        rows.append(f"{t0_s + dt_s * i:.6f} {t0_s + dt_s * j:.6f} {d[0]:.6f} {d[1]:.6f} "
+                    f"0 0 0 {d[2]:.6f}")
+    path.write_text("\n".join(rows) + "\n")
+    return path

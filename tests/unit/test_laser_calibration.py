@@ -21,7 +21,7 @@ from eeslam.slam.calibration import (
     to_laser_frame,
 )
 from eeslam.slam.log_runner import spec_for_log
-from eeslam.slam.synthetic import loop_path
+from eeslam.slam.synthetic import loop_path, write_carmen_log, write_relations
 
 MOUNT = np.array([0.1, -0.02, 0.0])
 
@@ -82,27 +82,14 @@ def _offset_laser_log(tmp_path: Path) -> tuple[Path, Path, np.ndarray]:
     laser = se2_compose(base_a, MOUNT)
     angles = np.radians(np.arange(180) - 90.0)
     ranges = cast_rays(build_cast_grid(world.occupied, world.spec), laser, angles, 3.5)
-    ranges[~np.isfinite(ranges)] = 81.83
     d = se2_between(base_a[:-1], base_a[1:])
     d[:, 2] += 0.005
     odom = [base_a[0]]
     for step in d:
         odom.append(se2_compose(odom[-1], step))
-    lines = []
-    for i, (p, r) in enumerate(zip(odom, ranges)):
-        t = 100.0 + 0.5 * i
-        pose = f"{p[0]:.5f} {p[1]:.5f} {p[2]:.5f}"
-        lines.append(f"FLASER 180 {' '.join(f'{v:.3f}' for v in r)} {pose} {pose} "
-                     f"{t:.6f} host {t:.6f}")
-    log = tmp_path / "offset.log"
-    log.write_text("\n".join(lines) + "\n")
-    rel = tmp_path / "offset.relations"
-    rows = []
-    for i in range(0, len(laser) - 1):
-        dd = se2_between(laser[i], laser[i + 1])
-        rows.append(f"{100 + 0.5 * i:.6f} {100 + 0.5 * (i + 1):.6f} {dd[0]:.6f} {dd[1]:.6f} "
-                    f"0 0 0 {dd[2]:.6f}")
-    rel.write_text("\n".join(rows) + "\n")
+    log = write_carmen_log(tmp_path / "offset.log", np.array(odom), ranges)
+    rel = write_relations(tmp_path / "offset.relations", laser,
+                          [(i, i + 1) for i in range(len(laser) - 1)])
     return log, rel, laser
 
 

@@ -12,7 +12,7 @@ from eeslam.cli.slam_bench import main
 from eeslam.geometry import se2_between, se2_compose
 from eeslam.sim.lidar import build_cast_grid, cast_rays
 from eeslam.sim.testing import multi_room_world
-from eeslam.slam.synthetic import loop_path
+from eeslam.slam.synthetic import loop_path, write_carmen_log, write_relations
 
 
 def _odometry(truth: np.ndarray, yaw_bias_rad: float) -> np.ndarray:
@@ -32,22 +32,9 @@ def _write_log(tmp_path: Path, n_scans: int = 40, yaw_bias_rad: float = 0.01
     odom = _odometry(truth, yaw_bias_rad)
     angles = np.radians(np.arange(180) - 90.0)
     ranges = cast_rays(build_cast_grid(world.occupied, world.spec), truth, angles, 3.5)
-    ranges[~np.isfinite(ranges)] = 81.83
-    lines = []
-    for i, (p, r) in enumerate(zip(odom, ranges)):
-        t = 100.0 + 0.5 * i
-        pose = f"{p[0]:.5f} {p[1]:.5f} {p[2]:.5f}"
-        lines.append(f"FLASER 180 {' '.join(f'{v:.3f}' for v in r)} {pose} {pose} "
-                     f"{t:.6f} host {t:.6f}")
-    log = tmp_path / "sim.log"
-    log.write_text("\n".join(lines) + "\n")
-    rel = tmp_path / "sim.relations"
-    rows = []
-    for i in range(0, n_scans - 15, 3):
-        d = se2_between(truth[i], truth[i + 15])
-        rows.append(f"{100 + 0.5 * i:.6f} {100 + 0.5 * (i + 15):.6f} {d[0]:.6f} {d[1]:.6f} "
-                    f"0 0 0 {d[2]:.6f}")
-    rel.write_text("\n".join(rows) + "\n")
+    log = write_carmen_log(tmp_path / "sim.log", odom, ranges)
+    rel = write_relations(tmp_path / "sim.relations", truth,
+                          [(i, i + 15) for i in range(0, n_scans - 15, 3)])
     return log, rel
 
 
