@@ -18,8 +18,9 @@ odometry translation) is reported, not applied (it is the odometry's scale, not 
 
 By default ``θ_l`` is held at 0 (``estimate_yaw=False``): without a model of the wheels, the
 mounting's yaw is confounded with the odometry's systematic heading drift on straight runs
-(Intel: −1.7° from every scan, −3.7° from every 2nd; ``t_l`` 0.098 / 0.091 m), while turns fix
-``t_l`` well. Measurements: docs/ASSUMPTIONS.md, "Issue #19, seventh pass".
+(Intel: −1.7° from every scan, −3.7° from every 2nd), while turns fix ``t_l`` well (0.094 /
+0.081 m ahead with the yaw held). Measurements: docs/ASSUMPTIONS.md, "Issue #19, seventh
+pass".
 """
 
 from __future__ import annotations
