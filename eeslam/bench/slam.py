@@ -1,10 +1,10 @@
 """SLAM benchmark: Intel figures of both backends (the full log and every 2nd scan; each beside
-raw odometry on the same scans, with a map PNG; each once with the log as given and once with
-the laser's mounting estimated from the same scans, ``*_laser_calibrated``, and graph SLAM's
-calibrated figures over nine sub-millimetre changes of the mount,
-``intel_graph_every_*_perturbed``: how much a figure is the draw), GTSAM solves of standard
-pose graphs, per-scan update rates in simulated Env-3, and branch and bound vs brute-force
-matching.
+raw odometry on the same scans, with a map PNG; every 3rd and 4th scan as a sparser check; each
+once with the log as given and once with the laser's mounting estimated from the same scans,
+``*_laser_calibrated``, and graph SLAM's calibrated figures over nine sub-millimetre changes of
+the mount, ``intel_graph_every_*_perturbed``: how much a figure is the draw), GTSAM solves of
+standard pose graphs, per-scan update rates in simulated Env-3, and branch and bound vs brute-
+force matching.
 
 ``run() -> dict`` writes ``results/bench/slam.json`` atomically. ``ratio_vs_reference`` is the
 speed-up of branch-and-bound loop-closure matching over the brute-force correlative matcher
@@ -262,6 +262,9 @@ def run(intel_max_scans: int | None = None, out_path: Path | None = None) -> dic
     res["pose_graphs"] = _g2o()
     path = out_path or REPO_ROOT / "results" / "bench" / "slam.json"
     if shared_data_path("intel_lab", "intel.relations").is_file():
+        for every in (3, 4):  # sparser still (scans ~1.6 / 2.1 m apart): only the log as given
+            for b in ("graph", "rbpf"):
+                res[f"intel_x{every}_{b}"] = _intel(b, intel_max_scans, every)
         for every in (1, 2):
             cal = _intel_laser_calibration(intel_max_scans, every)
             res[f"intel_laser_calibration_every_{every}"] = cal.summary()

@@ -70,6 +70,13 @@ class RealTimeCsmOptions:
     rotation_sigma_per_m: float = 0.075
     min_rotation_sigma_deg: float = 0.25
     rotation_sigma_scale: float = 10.0
+    # Karto's smeared correlation grid (issue #19 eighth pass, docs/ASSUMPTIONS.md): occupied
+    # cells spread by a Gaussian of smear_deviation_m + smear_deviation_per_m · d (at most
+    # max_smear_deviation_m) before the search, so sparse scans see a basin instead of one-cell
+    # walls; at 5 Hz (d ≤ 0.044 m) it is nil. 0 / 0: Cartographer's grid.
+    smear_deviation_m: float = 0.0
+    smear_deviation_per_m: float = 0.08
+    max_smear_deviation_m: float = 0.2
 
 
 @dataclass(frozen=True)

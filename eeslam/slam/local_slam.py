@@ -2,7 +2,9 @@
 
 Per scan: extrapolate the pose with the odometry increment; correct it by real-time correlative
 scan matching against the matching (oldest active) submap — branch and bound over a window that
-grows with the odometry motion since the last scan (:func:`search_window`) — then refine it by
+grows with the odometry motion since the last scan (:func:`search_window`), on the submap's grid
+with its walls smeared by a Gaussian that also grows with that motion (:func:`smear_deviation`,
+Karto's correlation-grid smear; nil for dense scans) — then refine it by
 least squares on the bilinearly interpolated probability grid (Eq. 13) with the odometry
 prediction as a prior whose weight falls with the time (or distance) since the last scan
 (:func:`prior_weights`); a divergence check falls back to the correlative match (refinement
@@ -22,7 +24,7 @@ import numpy as np
 from eeslam.geometry import wrap_angle
 from eeslam.slam.graph_options import GraphSlamOptions, RealTimeCsmOptions, RefinementOptions
 from eeslam.slam.probability_grid import ProbabilityGrid
-from eeslam.slam.scan_matching import branch_and_bound, precompute_pyramid, refine_pose
+from eeslam.slam.scan_matching import branch_and_bound, precompute_pyramid, refine_pose, smear_grid
 from eeslam.slam.scan_points import transform_points
 from eeslam.slam.submaps import Submap
 
@@ -38,6 +40,15 @@ def search_window(opts: RealTimeCsmOptions, odom_delta: np.ndarray) -> tuple[flo
     ang_deg = (opts.angular_search_window_deg + math.degrees(opts.angular_window_per_rad * dth)
                + opts.angular_window_deg_per_m * d)
     return lin, math.radians(min(ang_deg, opts.max_angular_search_window_deg))
+
+
+def smear_deviation(opts: RealTimeCsmOptions, odom_delta: np.ndarray) -> float:
+    """Standard deviation (m) of the Gaussian that smears the matching grid's walls for an
+    odometry increment ``odom_delta``: the rest value plus a part per metre of travel, at most
+    ``max_smear_deviation_m`` (0: no smear)."""
+    d = math.hypot(float(odom_delta[0]), float(odom_delta[1]))
+    return min(opts.smear_deviation_m + opts.smear_deviation_per_m * d,
+               opts.max_smear_deviation_m)
 
 
 def delta_cost_weights(opts: RealTimeCsmOptions, odom_delta: np.ndarray) -> tuple[float, float]:
@@ -136,7 +147,12 @@ class LocalSlam:
                                             world.max(axis=0) + margin, copy=False)
         start = predicted
         if lin > 0 or ang > 0:
-            pyr, pad = precompute_pyramid(raw, csm.levels, unknown, known)  # unknown: p_min
+            sigma = smear_deviation(csm, odom_delta)
+            if sigma > 0:
+                grid = smear_grid(raw, known, unknown, sigma, g.resolution_m)
+                pyr, pad = precompute_pyramid(grid, csm.levels, unknown)
+            else:
+                pyr, pad = precompute_pyramid(raw, csm.levels, unknown, known)  # unknown: p_min
             m = branch_and_bound(pyr, pad, origin, g.resolution_m, pts, predicted, lin, ang,
                                  0.0, unknown, *delta_cost_weights(csm, odom_delta))
             if m is None or m.score < div.min_score:

@@ -95,6 +95,61 @@ def precompute_pyramid(prob: np.ndarray, levels: int, p_min: float,
     return out, int(pad)
 
 
+def smear_grid(prob: np.ndarray, known: np.ndarray, unknown: float, sigma_m: float,
+               resolution_m: float) -> np.ndarray:
+    """The matching grid with its walls smeared, as Karto's correlation grid is (slam_toolbox's
+    ``correlation_search_space_smear_deviation``): every cell believed occupied (``p > 0.5``)
+    spreads ``p · exp(-|d|² / 2σ²)`` to the cells within ``2σ``, and each cell keeps the larger
+    of its own value and what reaches it (unknown cells at ``unknown`` first). A point that
+    misses a thin wall by a cell or two then still scores: the search sees a basin where sparse
+    scans leave one-cell lines. Returns a grid with every cell known; ``sigma_m ≤ 0``: ``prob``
+    with unknown cells filled."""
+    sig = sigma_m / resolution_m
+    r = max(1, int(math.ceil(2.0 * sig))) if sigma_m > 0.0 else 0
+    w = np.exp(-np.arange(-r, r + 1, dtype=np.float64) ** 2 / (2.0 * max(sig, 1e-9) ** 2))
+    return _smear(np.ascontiguousarray(prob), np.ascontiguousarray(known), np.float32(unknown),
+                  w.astype(np.float32))
+
+
+@nb.njit(cache=True)
+def _smear(prob, known, unknown, w):  # pragma: no cover
+    """:func:`smear_grid`: the spread of the occupied cells as two 1-D max-product passes
+    (the kernel is a product of 1-D factors, the values non-negative), each pushing only from
+    cells whose value times the nearest weight can exceed the grid's minimum."""
+    ny, nx = prob.shape
+    r = (w.shape[0] - 1) // 2
+    out = np.empty((ny, nx), dtype=np.float32)
+    lo = unknown
+    for i in range(ny):
+        for j in range(nx):
+            v = prob[i, j] if known[i, j] else unknown
+            out[i, j] = v
+            lo = min(lo, v)
+    if r == 0:
+        return out
+    w1 = w[r + 1]
+    rows = np.zeros((ny, nx), dtype=np.float32)  # occupied cells spread along rows
+    for i in range(ny):
+        for j in range(nx):
+            v = out[i, j]
+            if v > 0.5 and v * w1 > lo:
+                for k in range(max(0, j - r), min(nx, j + r + 1)):
+                    u = v * w[k - j + r]
+                    if u > rows[i, k]:
+                        rows[i, k] = u
+    for i in range(ny):
+        for j in range(nx):
+            v = rows[i, j]
+            if v * w1 > lo:
+                for k in range(max(0, i - r), min(ny, i + r + 1)):
+                    u = v * w[k - i + r]
+                    if u > out[k, j]:
+                        out[k, j] = u
+            elif v > out[i, j]:
+                out[i, j] = v
+    return out
+
+
 @nb.njit(cache=True)
 def _discretise(points_xy, cx, cy, thetas, origin_x, origin_y, res, pad):  # pragma: no cover
     n_rot = thetas.shape[0]

@@ -1,7 +1,7 @@
 """The issue-#19 speed-ups compute the same numbers as the computations they replace: the
-pyramid and the submap's probability cache (graph); the hill climb that skips the move back,
-the likelihood without the score and stopped once beaten, and the resampled twins' shared
-match and map update (rbpf)."""
+pyramid, the smeared matching grid and the submap's probability cache (graph); the hill climb
+that skips the move back, the likelihood without the score and stopped once beaten, and the
+resampled twins' shared match and map update (rbpf)."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ from eeslam.slam.rbpf_kernels import (
     propagate_particles,
     score_and_likelihood,
 )
-from eeslam.slam.scan_matching import precompute_pyramid, quantise
+from eeslam.slam.scan_matching import precompute_pyramid, quantise, smear_grid
 from eeslam.slam.scan_points import scan_to_points, voxel_filter
 from eeslam.slam.synthetic import make_sequence
 from eeslam.slam.tiled_map import TiledMaps
@@ -176,3 +176,37 @@ def test_probability_cache_equals_the_exp_of_the_log_odds() -> None:
     assert p.dtype == np.float32 and np.array_equal(p, want)
     g.crop()
     assert np.array_equal(g.prob, occupancy_probability(g.log_odds))
+
+
+def _smear_reference(prob: np.ndarray, known: np.ndarray, unknown: float, sigma_cells: float
+                     ) -> np.ndarray:
+    """Every offset within ``2σ`` at once: the occupied cells' ``p · exp(-|d|² / 2σ²)``."""
+    base = np.where(known, prob, unknown).astype(np.float64)
+    occ = np.where(base > 0.5, base, 0.0)
+    r = max(1, math.ceil(2 * sigma_cells))
+    ny, nx = base.shape
+    padded = np.pad(occ, r)
+    out = base.copy()
+    for dy in range(-r, r + 1):
+        for dx in range(-r, r + 1):
+            w = math.exp(-(dx * dx + dy * dy) / (2 * sigma_cells**2))
+            out = np.maximum(out, w * padded[r + dy:r + dy + ny, r + dx:r + dx + nx])
+    return out
+
+
+def test_smeared_grid_equals_the_two_dimensional_maximum() -> None:
+    rng = np.random.default_rng(4)
+    prob = (0.2 + 0.25 * rng.random((60, 70))).astype(np.float32)
+    walls = rng.random(prob.shape) < 0.05
+    prob[walls] = (0.55 + 0.4 * rng.random(int(walls.sum()))).astype(np.float32)
+    known = rng.random(prob.shape) > 0.3
+    for sigma_m in (0.02, 0.05, 0.13):
+        got = smear_grid(prob, known, 0.12, sigma_m, 0.05)
+        assert np.allclose(got, _smear_reference(prob, known, 0.12, sigma_m / 0.05), atol=1e-6)
+    plain = smear_grid(prob, known, 0.12, 0.0, 0.05)
+    assert np.array_equal(plain, np.where(known, prob, np.float32(0.12)))
+    # a free cell beside a wall rises only as far as the wall's weighted value
+    one = np.full((9, 9), 0.3, np.float32)
+    one[4, 4] = 0.9
+    got = smear_grid(one, np.ones_like(one, bool), 0.12, 0.05, 0.05)
+    assert got[4, 5] == np.float32(0.9 * math.exp(-0.5)) and got[4, 8] == np.float32(0.3)

@@ -47,15 +47,17 @@ def test_intel_relations_error(backend: str, bound_m: float) -> None:
     assert (occ.data == 100).sum() > 5000 and (occ.data == 0).sum() > 50000
 
 
+@pytest.mark.parametrize("every", [2, 3])
 @pytest.mark.parametrize("backend", ["graph", "rbpf"])
-def test_intel_every_2nd_scan_within_1m_ape(backend: str) -> None:
-    """Every 2nd scan (≈ 6.5 s and 1.05 m apart): both backends within 1 m APE of the
-    corrected poses, far better than raw odometry on the same scans (about 24 m)."""
+def test_intel_sparse_scans_within_1m_ape(backend: str, every: int) -> None:
+    """Every 2nd scan (≈ 6.5 s and 1.05 m apart) and every 3rd (≈ 1.6 m): both backends
+    within 1 m APE of the corrected poses, far better than raw odometry on the same scans
+    (about 24 m)."""
     lg = read_laser_log(INTEL / "intel_scans_odom_abs_ts.json")
     ref = read_laser_log(INTEL / "intel_scans_corrected_abs_ts.json")
     t_ref, p_ref = np.array([r.t_s for r in ref.records]), ref.odom_array()
-    run = run_on_log(build_backend(backend), lg, spec_for_log(lg, 0.05, 35.0), every=2)
-    assert run.scans == 455
+    run = run_on_log(build_backend(backend), lg, spec_for_log(lg, 0.05, 35.0), every=every)
+    assert run.scans == len(range(0, 910, every))
     ape = ape_vs_reference(run, t_ref, p_ref)["ape_rmse_m"]
-    odo = ape_vs_reference(odometry_run(lg, every=2), t_ref, p_ref)["ape_rmse_m"]
+    odo = ape_vs_reference(odometry_run(lg, every=every), t_ref, p_ref)["ape_rmse_m"]
     assert ape < 1.0 < 0.1 * odo

@@ -1,13 +1,16 @@
-"""Local SLAM apart from the pose graph: the divergence check, the loop-search scheduling and
-the loop points' range cap (synthetic 15 × 9 m loop, 3.5 m range)."""
+"""Local SLAM apart from the pose graph: the divergence check, the loop-search scheduling,
+the loop points' range cap, the arc-consistent prior and the smeared matching grid (synthetic
+15 × 9 m loop, 3.5 m range)."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from eeslam.geometry import se2_between
 from eeslam.slam.base import SlamInput
 from eeslam.slam.graph import GraphSlam
-from eeslam.slam.graph_options import GraphSlamOptions, with_overrides
+from eeslam.slam.graph_options import GraphSlamOptions, RealTimeCsmOptions, with_overrides
+from eeslam.slam.local_slam import smear_deviation
 from eeslam.slam.synthetic import make_sequence
 from eeslam.types import Pose2D
 
@@ -78,6 +81,7 @@ def test_local_slam_centres_its_translation_prior_on_the_arc_corrected_predictio
     # a prior so stiff that the translation lands on its centre: with odometry whose heading
     # error accrues along the path (chord off by half of it), the matcher fixes the heading and
     # the arc-corrected centre then holds the true translation, the plain one the odometry's
+    # (the smear off: its coarser heading fix on these clean scans is not what is tested)
     from eeslam.geometry import se2_between
     from eeslam.sim.lidar import build_cast_grid, cast_rays
     from eeslam.sim.testing import multi_room_world
@@ -97,7 +101,8 @@ def test_local_slam_centres_its_translation_prior_on_the_arc_corrected_predictio
     def online_error(fraction: float) -> float:
         slam = GraphSlam(with_overrides(GraphSlamOptions(), {
             "refinement.arc_correction_fraction": fraction, "loop_search.min_score": 2.0,
-            "refinement.translation_weight": 1e4, "refinement.prior_reference_period_s": 0.0}))
+            "refinement.translation_weight": 1e4, "refinement.prior_reference_period_s": 0.0,
+            "real_time_csm.smear_deviation_per_m": 0.0}))
         slam.reset(world.spec, Pose2D.from_array(truth[0]), np.random.default_rng(0))
         poses = [truth[0]]
         for i, d in enumerate(odo):
@@ -110,3 +115,45 @@ def test_local_slam_centres_its_translation_prior_on_the_arc_corrected_predictio
     plain, arc = online_error(0.0), online_error(0.5)
     lateral = float(np.mean(np.hypot(*true_d[:, :2].T))) * np.sin(bias / 2)
     assert plain > 0.7 * lateral and arc < 0.3 * plain, (arc, plain, lateral)
+
+
+def test_smear_grows_with_the_motion_and_stops_at_its_maximum() -> None:
+    o = RealTimeCsmOptions(smear_deviation_m=0.01, smear_deviation_per_m=0.08,
+                           max_smear_deviation_m=0.2)
+    assert smear_deviation(o, np.array([0.0, 0.0, 1.0])) == 0.01  # turning on the spot
+    assert np.isclose(smear_deviation(o, np.array([0.6, 0.8, 0.0])), 0.09)
+    assert smear_deviation(o, np.array([5.0, 0.0, 0.0])) == 0.2
+    assert smear_deviation(RealTimeCsmOptions(smear_deviation_per_m=0.0),
+                           np.array([2.0, 0.0, 0.0])) == 0.0
+
+
+def _sparse_rotation_errors_deg(per_m: float) -> np.ndarray:
+    """Local increments' heading errors (deg) for scans 1.5 m apart with 5 cm range noise and
+    an odometry heading error of 0.12 rad per step, over three draws (no loop closure)."""
+    errs = []
+    for seed in (0, 1, 2):
+        rng = np.random.default_rng(seed)
+        world, truth, deltas, scans = make_sequence(rng, yaw_bias_rad=0.0, step_m=1.5,
+                                                    laps=1.0, noise_std_m=0.05)
+        deltas = deltas.copy()
+        deltas[1:, 2] += rng.normal(0.0, 0.12, len(deltas) - 1)
+        slam = GraphSlam(with_overrides(GraphSlamOptions(), {
+            "real_time_csm.smear_deviation_per_m": per_m, "loop_search.min_score": 2.0}))
+        slam.reset(world.spec, Pose2D.from_array(truth[0]), np.random.default_rng(0))
+        local = []
+        for d, s in zip(deltas, scans):
+            slam.update(SlamInput(Pose2D.from_array(d), s, s.stamp_s))
+            local.append(slam.local.pose.copy())
+        est = np.array(local)
+        e = se2_between(se2_between(truth[:-1], truth[1:]), se2_between(est[:-1], est[1:]))
+        errs.append(np.degrees(np.abs(e[:, 2])))
+    return np.concatenate(errs)
+
+
+def test_smeared_grid_keeps_sparse_noisy_scans_on_the_right_rotation() -> None:
+    # one-cell walls drawn from a few noisy scans give the unsmeared search a flat, spiky
+    # score; the smeared grid has a basin at the true rotation (Intel x 2 in ASSUMPTIONS)
+    plain = _sparse_rotation_errors_deg(0.0)
+    smeared = _sparse_rotation_errors_deg(GraphSlamOptions().real_time_csm.smear_deviation_per_m)
+    assert plain.max() > 8.0 and smeared.max() < 5.0
+    assert smeared.mean() < 0.6 * plain.mean()

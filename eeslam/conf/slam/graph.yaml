@@ -33,6 +33,12 @@ real_time_csm:                  # window = rest + per-metre/per-radian part of t
   rotation_sigma_per_m: 0.075
   min_rotation_sigma_deg: 0.25
   rotation_sigma_scale: 10.0
+  # Karto's smeared correlation grid (slam_toolbox: correlation_search_space_smear_deviation):
+  # occupied cells spread by a Gaussian of sigma = rest + per-metre x travel (at most the max)
+  # before the search; nil at the simulator's 5 Hz, a basin for sparse scans (ASSUMPTIONS)
+  smear_deviation_m: 0.0
+  smear_deviation_per_m: 0.08
+  max_smear_deviation_m: 0.2
 refinement:                     # Eq. (13) least squares (Cartographer 2D weights at 10 Hz)
   occupied_space_weight: 1.0
   translation_weight: 10.0
