@@ -2,9 +2,9 @@
 LIDAR SLAM", ICRA 2016).
 
 Local trajectory builder (§IV): :class:`eeslam.slam.local_slam.LocalSlam` (odometry
-extrapolation, motion-scaled real-time correlative matching, refinement with a time-weighted
-odometry prior, divergence check, motion filter, submap insertion). Settings: one frozen record
-per component (:mod:`eeslam.slam.graph_options`); the option names below are
+extrapolation, motion-scaled real-time correlative matching on a smeared grid, refinement with a
+time-weighted odometry prior, divergence check, motion filter, submap insertion). Settings: one
+frozen record per component (:mod:`eeslam.slam.graph_options`); the option names below are
 ``section.key`` of ``conf/slam/graph.yaml``.
 
 Global optimiser (§V): every trajectory node and every submap is a ``Pose2`` variable; nodes are

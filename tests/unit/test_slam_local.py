@@ -82,7 +82,6 @@ def test_local_slam_centres_its_translation_prior_on_the_arc_corrected_predictio
     # error accrues along the path (chord off by half of it), the matcher fixes the heading and
     # the arc-corrected centre then holds the true translation, the plain one the odometry's
     # (the smear off: its coarser heading fix on these clean scans is not what is tested)
-    from eeslam.geometry import se2_between
     from eeslam.sim.lidar import build_cast_grid, cast_rays
     from eeslam.sim.testing import multi_room_world
     from eeslam.slam.synthetic import loop_path
