@@ -15,13 +15,15 @@ from typing import Any
 import numpy as np
 
 
-def _record(world_name: str, seed: int) -> Any:
+def record_mc(world_name: str, seed: int, overrides: tuple[str, ...] = ()) -> Any:
+    """One MC run of the paper protocol on ``env=world_name`` (plus config ``overrides``)
+    beside the oracle mapper, recorded for :func:`~eeslam.slam.replay.replay`."""
     from eeslam.factory import build_env, build_policy, build_world, compose_config
     from eeslam.rollout import run_episode
     from eeslam.slam.replay import RecordingSlam
 
     cfg = compose_config(["+experiment=paper", "method=MC", f"env={world_name}", f"seed={seed}",
-                          "slam=oracle"])
+                          *overrides, "slam=oracle"])
     world = build_world(cfg.env)
     env = build_env(cfg, world=world)
     env.slam = RecordingSlam(env.slam)
@@ -49,7 +51,7 @@ def env3_mc(seeds: tuple[int, ...] = (0, 1, 2), world_name: str = "env3") -> dic
     ape: dict[str, list[float]] = {"graph": [], "rbpf": [], "odometry": []}
     cpu: dict[str, float] = {"graph": 0.0, "rbpf": 0.0}
     for seed in seeds:
-        run = _record(world_name, seed)
+        run = record_mc(world_name, seed)
         truth = run.true_trajectory()
         for name in ("graph", "rbpf"):
             traj, cpu_s = replay(build_backend(name), run)

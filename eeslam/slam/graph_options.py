@@ -134,7 +134,8 @@ class LoopSearchOptions:
     max_distance_range_fraction: float = 0.5
     linear_search_window_m: float = 3.0  #: Cartographer 7 m; see docs/ASSUMPTIONS.md
     angular_search_window_deg: float = 15.0  #: Cartographer 30°; see docs/ASSUMPTIONS.md
-    window_sigmas: float = 0.0  #: > 0: window = this many pose σ, clipped to [min, max]
+    window_sigmas: float = 4.0  #: > 0: window = this many pose σ, clipped to [min, max]
+    #: (0: the fixed maximum, Cartographer's; 4: issue #19 eighth pass, docs/ASSUMPTIONS.md)
     min_linear_window_m: float = 0.3
     min_angular_window_deg: float = 5.0
     min_score: float = 0.6

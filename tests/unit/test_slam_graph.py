@@ -89,7 +89,8 @@ def test_loop_closure_cuts_drift_on_simulated_loop() -> None:
     # the loop-closure mechanics alone (the shipped sampling is tested on Intel and in the sim);
     # odometry-only drift reaches ~30 deg here, beyond the shipped 15 deg window, and bends the
     # submaps themselves, so window and loop sigmas are the issue-#3 ones (docs/ASSUMPTIONS.md,
-    # issue #19 third pass: with the shipped ones it ends 0.34-1.48 m off)
+    # issue #19 third pass: with the shipped ones it ends 0.34-1.48 m off), fixed (no
+    # sigma-scaled window: the local sigmas do not model an odometry-only chain's yaw bias)
     base = with_overrides(GraphSlamOptions(), {
         "real_time_csm.use_online_correlative_scan_matching": False,
         "refinement.iterations": 0, "submaps.scans_per_submap": 20,
@@ -99,7 +100,7 @@ def test_loop_closure_cuts_drift_on_simulated_loop() -> None:
         "solver.optimise_every_n_nodes": 30, "solver.min_nodes_between_solves": 5,
         "loop_search.max_distance_m": 8.0, "loop_search.max_distance_range_fraction": 10.0,
         "loop_search.linear_search_window_m": 5.0, "loop_search.angular_search_window_deg": 30.0,
-        "solver.loop_sigmas": (0.05, 0.05, 0.02)})
+        "loop_search.window_sigmas": 0.0, "solver.loop_sigmas": (0.05, 0.05, 0.02)})
     closed = GraphSlam(base)
     traces = _run(closed, world, truth, deltas, scans)
     open_ = GraphSlam(base, loop_search={"min_score": 2.0})  # no loop closure can pass

@@ -69,7 +69,8 @@ loop_search:
   max_distance_range_fraction: 0.5   # Cartographer: 15 m for a 30 m range
   linear_search_window_m: 3.0   # Cartographer 7 m; 3 m / 15 deg: issue #19 third pass (ASSUMPTIONS)
   angular_search_window_deg: 15.0  # Cartographer 30 deg; 30 admits false closures on sparse scans
-  window_sigmas: 0.0            # >0: window = this many pose std devs, clipped to [min, max]
+  window_sigmas: 4.0            # window = this many pose std devs, clipped to [min, max]; 0: the
+                                # fixed maximum (Cartographer); 4 keeps aliased lanes out (ASSUMPTIONS)
   min_linear_window_m: 0.3
   min_angular_window_deg: 5.0
   min_score: 0.6
