@@ -12,8 +12,9 @@ tied to the submaps they were inserted into and to the previous node by the loca
 every ``loop_search.every_n_nodes``-th node is matched by branch and bound (max-pooled grids
 precomputed once per finished submap, Algorithm 3) against the *finished* submaps within
 ``loop_search.max_distance_m``, each sampled at ``loop_search.sampling_ratio`` and at most
-``loop_search.max_searches_per_node`` of them (with ``loop_search.shrink_to_fit`` only at poses
-that keep the scan inside the submap's grid: Cartographer's ``ShrinkToFit``); with
+``loop_search.max_searches_per_node`` of them, in a window of ``loop_search.window_sigmas``
+pose standard deviations (:meth:`GraphSlam._loop_window`; with ``loop_search.shrink_to_fit``
+only at poses that keep the scan inside the submap's grid: Cartographer's ``ShrinkToFit``); with
 ``loop_search.retry_after_m`` > 0 a submap whose search failed is not searched again until the
 node estimate has moved that far or the graph was solved. A match scoring at least
 ``loop_search.min_score`` becomes a robust (Huber/Cauchy) constraint. Cartographer's global
