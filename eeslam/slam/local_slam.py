@@ -147,12 +147,9 @@ class LocalSlam:
                                             world.max(axis=0) + margin, copy=False)
         start = predicted
         if lin > 0 or ang > 0:
-            sigma = smear_deviation(csm, odom_delta)
-            if sigma > 0:
-                grid = smear_grid(raw, known, unknown, sigma, g.resolution_m)
-                pyr, pad = precompute_pyramid(grid, csm.levels, unknown)
-            else:
-                pyr, pad = precompute_pyramid(raw, csm.levels, unknown, known)  # unknown: p_min
+            grid = smear_grid(raw, known, unknown, smear_deviation(csm, odom_delta),
+                              g.resolution_m)  # every cell known, unknown ones at p_min
+            pyr, pad = precompute_pyramid(grid, csm.levels, unknown)
             m = branch_and_bound(pyr, pad, origin, g.resolution_m, pts, predicted, lin, ang,
                                  0.0, unknown, *delta_cost_weights(csm, odom_delta))
             if m is None or m.score < div.min_score:

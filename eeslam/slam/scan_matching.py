@@ -120,13 +120,15 @@ def _smear(prob, known, unknown, w):  # pragma: no cover
     r = (w.shape[0] - 1) // 2
     out = np.empty((ny, nx), dtype=np.float32)
     lo = unknown
+    hi = unknown
     for i in range(ny):
         for j in range(nx):
             v = prob[i, j] if known[i, j] else unknown
             out[i, j] = v
             lo = min(lo, v)
-    if r == 0:
-        return out
+            hi = max(hi, v)
+    if r == 0 or hi * w[r + 1] <= lo:
+        return out  # no spread can raise a cell (dense scans: σ far below a cell)
     w1 = w[r + 1]
     rows = np.zeros((ny, nx), dtype=np.float32)  # occupied cells spread along rows
     for i in range(ny):
