@@ -57,6 +57,17 @@ def _intel_inputs() -> _IntelInputs:
                         spec_for_log(lg, 0.05, 35.0))
 
 
+@functools.cache
+def _warm_up(backend: str) -> None:
+    """100 Intel scans through a throw-away backend, once per backend and process: numba
+    compiles (or loads its cache) outside every timed run."""
+    from eeslam.cli.slam_bench import build_backend
+    from eeslam.slam.log_runner import run_on_log
+
+    inp = _intel_inputs()
+    run_on_log(build_backend(backend), inp.log, inp.spec, max_scans=100)
+
+
 def _intel(backend: str, max_scans: int | None, every: int = 1,
            map_png: Path | None = None, laser_pose: np.ndarray | None = None) -> dict[str, Any]:
     """One backend on the Intel log (every ``every``-th scan): relations error (``nan`` when
@@ -77,8 +88,7 @@ def _intel(backend: str, max_scans: int | None, every: int = 1,
 
     inp = _intel_inputs()
     lg, ref, spec = inp.log, inp.corrected, inp.spec
-    # warm-up on a throw-away backend: numba compiles (or loads its cache) outside the timing
-    run_on_log(build_backend(backend), lg, spec, max_scans=100, every=every)
+    _warm_up(backend)
     slam = build_backend(backend)
     run = run_on_log(slam, lg, spec, max_scans=max_scans, every=every, laser_pose=laser_pose)
 
