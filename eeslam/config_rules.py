@@ -61,6 +61,7 @@ ENV_RULES: tuple[Rule, ...] = (
     _count("env.occupied_min_value", 1, 100),
     _pos("env.calibration.mc_view_range_m", 100.0),
     Rule("env.calibration.mc_target_coverage", "float", 0.0, 1.0, open_low=True),
+    Rule("env.calibration.mc_return_to_start", "bool"),
 )
 
 SIM_RULES: tuple[Rule, ...] = (
@@ -157,6 +158,7 @@ AGENT_RULES: tuple[Rule, ...] = (
     _nonneg("agent.localiser.prior_cost_m2", 1.0),
     Rule("agent.coverage.view_range_m", "float", 0.0, 100.0, open_low=True, nullable=True),
     Rule("agent.coverage.target_coverage", "float", 0.0, 1.0, open_low=True, nullable=True),
+    Rule("agent.coverage.return_to_start", "bool", nullable=True),
     _prob("agent.train.worlds.fixed_share", closed=True),
     _count("agent.train.ddpg.batch_size", 1, 10**7), _count("agent.train.d3qn.batch_size", 1,
                                                              10**7),

@@ -8,7 +8,8 @@ viewpoint, viewpoints in a 2-opt tour, joined by A* on the inflated map), then d
 ``n_laps`` times at a constant ``speed_m_s`` (defaults: one closed lap at 0.09 m/s, the paper's
 operator's mean speed; docs/ASSUMPTIONS.md "MC: speed and laps") with pure pursuit, and stops
 with ``stop_reason="route_done"``. A view range or coverage target left ``None`` comes from the
-world's :attr:`~eeslam.world.base.World.calibration` (``mc_view_range_m``, ``mc_target_coverage``:
+world's :attr:`~eeslam.world.base.World.calibration` (``mc_view_range_m``, ``mc_target_coverage``,
+``mc_return_to_start``:
 ``conf/env/envK.yaml``, declared calibration to Table 4), else from :class:`CoverageConfig`.
 No route is hand-written: any :class:`~eeslam.world.base.World` works. The phase stays
 ``"explore"`` throughout.
@@ -39,7 +40,8 @@ from eeslam.world.coverage import explorable_mask
 log = logging.getLogger(__name__)
 
 #: Coverage settings that a world's calibration block may set: setting -> calibration key.
-WORLD_CALIBRATED = {"view_range_m": "mc_view_range_m", "target_coverage": "mc_target_coverage"}
+WORLD_CALIBRATED = {"view_range_m": "mc_view_range_m", "target_coverage": "mc_target_coverage",
+                    "return_to_start": "mc_return_to_start"}
 _MC_FOLLOWER = {"slow_down": False, "lookahead_m": 0.25, "max_yaw_rate_rad_s": 1.0}
 
 
@@ -70,9 +72,6 @@ class ManualControlPolicy:
     ) -> None:
         if speed_m_s <= 0.0 or n_laps < 1:
             raise EeslamInputError(None, "agent.speed_m_s/n_laps", "must be > 0 and >= 1")
-        if n_laps > 1 and not dict(coverage or {}).get("return_to_start", True):
-            raise EeslamInputError(None, "agent.coverage.return_to_start",
-                                   "must be true when n_laps > 1 (a lap must end at the start)")
         if localisation not in ("known_map", "slam"):
             raise EeslamInputError(None, "agent.localisation", "must be 'known_map' or 'slam'")
         self.localisation = localisation
@@ -89,14 +88,19 @@ class ManualControlPolicy:
         self.planned_coverage = 0.0
         self.progress = 0
 
-    def _coverage_for(self, calibration: Mapping[str, float]) -> CoverageConfig:
+    def _coverage_for(self, calibration: Mapping[str, float | bool]) -> CoverageConfig:
         """The coverage settings: each value given, else the world's calibration, else the
         default."""
         given = {k: v for k, v in self._coverage.items() if v is not None}
         for key, calib_key in WORLD_CALIBRATED.items():
             if key not in given and calib_key in calibration:
                 given[key] = calibration[calib_key]
-        return CoverageConfig(**given)
+        cfg = CoverageConfig(**given)
+        if self.n_laps > 1 and not cfg.return_to_start:
+            raise EeslamInputError(None, "agent.coverage.return_to_start",
+                                   "must be true when n_laps > 1 (a lap must end at the start; "
+                                   "the world's calibration may make it open)")
+        return cfg
 
     def reset(self, world: World, rng: np.random.Generator) -> None:
         """Plan the route on ``world``'s ground truth (deterministic; ``rng`` is unused)."""

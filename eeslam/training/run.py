@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import inspect
 import logging
+import re
 import shutil
 from pathlib import Path
 from typing import Any
@@ -163,9 +164,13 @@ def goal_config(cfg: DictConfig) -> Any:
         raise EeslamInputError(None, "agent.goal", "must be a mapping or null")
     return goal_config_of({str(k): v for k, v in data.items()})
 
+#: Env-1/2/3 and their earlier layouts (``env1_v1``, ``env1_v2``, ...): test worlds.
+_TEST_WORLD = re.compile(r"env[123](_v\d+)?")
+
 
 def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]:
-    """One env per validation world (never Env-1/2/3: refused by name)."""
+    """One env per validation world (never Env-1/2/3 or their earlier layouts: refused by
+    name)."""
     from eeslam.env.active_slam_env import ActiveSlamEnv
     from eeslam.factory import (
         build_reward,
@@ -178,8 +183,7 @@ def build_eval_envs(cfg: DictConfig, knobs: TrainKnobs) -> list[tuple[str, Any]]
     out = []
     for i, node in enumerate(knobs.validation):
         name = str(node.get("name", f"world{i}"))
-        if name in ("env1", "env2", "env3") or str(node.get("plan", "")) in (
-                "env1", "env2", "env3"):
+        if any(_TEST_WORLD.fullmatch(str(n)) for n in (name, node.get("plan", ""))):
             raise EeslamInputError(None, f"agent.train.validation[{i}]",
                                    f"{name}: Env-1/2/3 are test worlds, not validation worlds")
         world = build_world(OmegaConf.create(node))

@@ -11,7 +11,7 @@ import numpy as np
 from eeslam.types import GridSpec, Pose2D
 
 #: The key of a ``conf/env`` node that is no argument of its builder: per-world values for the
-#: methods run in it (``mc_view_range_m``, ``mc_target_coverage``; read by
+#: methods run in it (``mc_view_range_m``, ``mc_target_coverage``, ``mc_return_to_start``; read by
 #: :class:`baselines.mc.policy.ManualControlPolicy`). Every place that instantiates an env node
 #: takes it out and attaches it to the world (:func:`with_calibration`).
 CALIBRATION_KEY = "calibration"
@@ -52,7 +52,7 @@ class World:
     area_m2: float
     segments_m: np.ndarray | None = None
     source: str = ""
-    calibration: Mapping[str, float] = field(default_factory=dict)
+    calibration: Mapping[str, float | bool] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.occupied.shape != self.spec.shape or self.occupied.dtype != np.bool_:
@@ -66,4 +66,5 @@ def with_calibration(world: World, block: Mapping[str, Any] | None) -> World:
     """``world`` carrying the ``calibration`` block of the env node it was built from."""
     if not block:
         return world
-    return replace(world, calibration={str(k): float(v) for k, v in dict(block).items()})
+    return replace(world, calibration={
+        str(k): v if isinstance(v, bool) else float(v) for k, v in dict(block).items()})

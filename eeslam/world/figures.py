@@ -1,7 +1,7 @@
 """Pictures of worlds (matplotlib, Agg): the raster in grey, the analytic faces, the start pose.
 
-``python -m eeslam.world.figures [OUT_DIR]`` writes ``env1.png``, ``env2.png`` and ``env3.png``
-(default ``docs/figures``).
+``python -m eeslam.world.figures [OUT_DIR]`` writes ``env1.png``, ``env2.png``, ``env3.png`` and
+the earlier layouts' ``envK_v1.png``, ``env1_v2.png`` (default ``docs/figures``).
 """
 
 from __future__ import annotations
@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
 
     args = sys.argv[1:] if argv is None else argv
     out_dir = Path(args[0]) if args else Path("docs/figures")
-    for name in ("env1", "env2", "env3"):
+    for name in ("env1", "env2", "env3", "env1_v1", "env2_v1", "env3_v1", "env1_v2"):
         plot_world(plan_world(name), out_dir / f"{name}.png")
     return 0
 

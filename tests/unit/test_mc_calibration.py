@@ -42,6 +42,23 @@ def test_a_paper_world_sets_mc_coverage_and_still_builds(env: str) -> None:
     policy = _planned(f"env={env}")
     assert policy.coverage_cfg.view_range_m == cfg.env.calibration.mc_view_range_m
     assert policy.coverage_cfg.target_coverage == cfg.env.calibration.mc_target_coverage
+    closed = cfg.env.calibration.get("mc_return_to_start", True)
+    assert policy.coverage_cfg.return_to_start == closed
+
+
+def _ends_at_start(policy: ManualControlPolicy) -> bool:
+    return bool(np.hypot(*(policy.route_xy_m[-1] - policy.route_xy_m[0])) < 0.1)
+
+
+def test_env1s_lap_is_open_unless_the_command_line_closes_it() -> None:
+    """Env-1 v3 is a serpentine without a loop: its calibration makes MC's one lap open."""
+    assert not _planned("env=env1").coverage_cfg.return_to_start
+    assert not _ends_at_start(_planned("env=env1"))
+    assert _ends_at_start(_planned("env=env1", "agent.coverage.return_to_start=true"))
+    assert _ends_at_start(_planned("env=env2"))                 # no such key: closed, the default
+    with pytest.raises(EeslamInputError) as err:               # a second lap needs a closed one
+        _planned("env=env1", "agent.n_laps=2")
+    assert err.value.field == "agent.coverage.return_to_start"
 
 
 def test_mc_is_one_table_row_across_the_calibrated_worlds() -> None:
@@ -91,6 +108,8 @@ def test_the_route_length_follows_the_calibration_values() -> None:
     ("env.calibration.mc_view_range_m=0", "env.calibration.mc_view_range_m"),
     ("agent.coverage.view_range_m=-1", "agent.coverage.view_range_m"),
     ("agent.coverage.target_coverage=0", "agent.coverage.target_coverage"),
+    ("+env.calibration.mc_return_to_start=maybe", "env.calibration.mc_return_to_start"),
+    ("agent.coverage.return_to_start=2", "agent.coverage.return_to_start"),
 ])
 def test_calibration_values_out_of_range_are_refused(override: str, key: str) -> None:
     with pytest.raises(EeslamInputError) as err:

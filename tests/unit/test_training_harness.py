@@ -189,10 +189,11 @@ def test_boundary_seeds_are_a_function_of_seed_and_step() -> None:
     assert len(set(boundary_seeds(0, 0, 8))) == 8
 
 
-def test_validation_refuses_the_test_worlds() -> None:
+@pytest.mark.parametrize("name,plan", [("env3", "env3"), ("mine", "env1_v2"), ("env1_v1", "x")])
+def test_validation_refuses_the_test_worlds(name: str, plan: str) -> None:
     cfg = OmegaConf.create({})
-    knobs = TrainKnobs(validation=[{"_target_": "eeslam.world.load.plan_world", "name": "env3",
-                                    "plan": "env3"}])
+    knobs = TrainKnobs(validation=[{"_target_": "eeslam.world.load.plan_world", "name": name,
+                                    "plan": plan}])
     with pytest.raises(EeslamInputError, match="test worlds"):
         build_eval_envs(cfg, knobs)
 

@@ -56,14 +56,14 @@ def test_plot_world_writes_a_png(tmp_path: Path) -> None:
 
 
 def test_shipped_figures_exist() -> None:
-    for name in ("env1", "env2", "env3"):
+    for name in ("env1", "env2", "env3", "env1_v1", "env2_v1", "env3_v1", "env1_v2"):
         assert (REPO_ROOT / "docs" / "figures" / f"{name}.png").stat().st_size > 5000
 
 
-@pytest.mark.parametrize("name", ["env1_v1", "env2_v1", "env3_v1"])
-def test_first_layouts_stay_loadable_by_name(name: str) -> None:
-    """Issue #18 re-laid out Env-1 and Env-2 (Env-3 kept); the first layouts remain
-    `env=envK_v1`."""
+@pytest.mark.parametrize("name", ["env1_v1", "env2_v1", "env3_v1", "env1_v2"])
+def test_earlier_layouts_stay_loadable_by_name(name: str) -> None:
+    """Issue #18 re-laid out Env-1 (twice) and Env-2 (Env-3 kept); the earlier layouts remain
+    `env=envK_v1` and `env=env1_v2`."""
     world = build_world(OmegaConf.load(CONF / "env" / f"{name}.yaml"))
     current = build_world(OmegaConf.load(CONF / "env" / f"{name[:4]}.yaml"))
     assert world.name == name and world.area_m2 == current.area_m2 and world.spec == current.spec

@@ -104,7 +104,7 @@ def test_faces_and_raster_agree(name: str) -> None:
     c = np.clip(c, 0, spec.nx - 1)
     assert near[r, c].all()
     # the wall faces sit on grid lines at 0.05 m: the raster is exact (inner face x = 0)
-    r0, c0 = world_to_cell(spec, np.array([0.025, -0.025]), np.array([1.0, 1.0]))
+    r0, c0 = world_to_cell(spec, np.array([0.025, -0.025]), np.array([1.5, 1.5]))
     assert not world.occupied[r0[0], c0[0]] and world.occupied[r0[1], c0[1]]
 
 
@@ -113,8 +113,8 @@ def test_explorable_mask_counts_the_interior() -> None:
     mask = explorable_mask(world)
     free = mask & ~world.occupied
     area = free.sum() * world.spec.resolution_m**2
-    furniture = 0.49 + 0.4 + 0.42 + 0.48 + 0.32 + 0.4 + 0.24  # the seven boxes of env1.json
-    obstacles = furniture + 2 * 4.35 * 0.1  # and two partitions
+    furniture = 2 * 0.5 * 0.5  # the two cabinets of env1.json (v3)
+    obstacles = furniture + 3 * 4.4 * 0.1  # and three partitions, 4.4 m inside the outer walls
     assert area == pytest.approx(22.0 - obstacles, abs=0.1)
 
 

@@ -15,7 +15,7 @@ costmap:
   inflation_weight: 6.0
   unknown_cost: 1.0
 coverage:                      # null: the world's `calibration:` block (conf/env/envK.yaml), else
-                               # baselines.mc.coverage.CoverageConfig's default (2.5 m, 0.995)
+                               # baselines.mc.coverage.CoverageConfig's default (2.5 m, 0.995, closed)
   view_range_m: null           # every explorable cell within this of a viewpoint (lidar 3.5 m);
                                # smaller: more viewpoints, a longer lap
   n_rays: 360
@@ -25,7 +25,8 @@ coverage:                      # null: the world's `calibration:` block (conf/en
   min_gain_cells: 4
   max_viewpoints: 200
   two_opt_rounds: 50
-  return_to_start: true        # a closed lap: its return closes a loop (false: open, shorter; see docs)
+  return_to_start: null        # null: the world's, else true, a closed lap (its return closes a
+                               # loop); false: open, shorter (docs "MC: speed and laps")
 follower:
   lookahead_m: 0.25
   turn_in_place_rad: 0.7
