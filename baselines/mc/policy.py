@@ -2,15 +2,15 @@
 
 The paper drove the robot by hand "at a low and constant speed, ensuring repeated traversals to
 enhance the mapping accuracy through closed-loop detection". We script that operator: at
-:meth:`ManualControlPolicy.reset` it plans a closed coverage route from the ground-truth floor plan
+:meth:`ManualControlPolicy.reset` it plans a coverage route from the ground-truth floor plan
 (:func:`baselines.mc.coverage.plan_route`: every explorable cell within ``view_range_m`` of a
 viewpoint, viewpoints in a 2-opt tour, joined by A* on the inflated map), then drives the route
 ``n_laps`` times at a constant ``speed_m_s`` (defaults: one closed lap at 0.09 m/s, the paper's
 operator's mean speed; docs/ASSUMPTIONS.md "MC: speed and laps") with pure pursuit, and stops
-with ``stop_reason="route_done"``. A view range or coverage target left ``None`` comes from the
-world's :attr:`~eeslam.world.base.World.calibration` (``mc_view_range_m``, ``mc_target_coverage``,
-``mc_return_to_start``:
-``conf/env/envK.yaml``, declared calibration to Table 4), else from :class:`CoverageConfig`.
+with ``stop_reason="route_done"``. A view range, coverage target or lap closure left ``None``
+comes from the world's :attr:`~eeslam.world.base.World.calibration` (``mc_view_range_m``,
+``mc_target_coverage``, ``mc_return_to_start``: ``conf/env/envK.yaml``, declared calibration to
+Table 4), else from :class:`CoverageConfig`.
 No route is hand-written: any :class:`~eeslam.world.base.World` works. The phase stays
 ``"explore"`` throughout.
 

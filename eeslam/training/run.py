@@ -164,6 +164,7 @@ def goal_config(cfg: DictConfig) -> Any:
         raise EeslamInputError(None, "agent.goal", "must be a mapping or null")
     return goal_config_of({str(k): v for k, v in data.items()})
 
+
 #: Env-1/2/3 and their earlier layouts (``env1_v1``, ``env1_v2``, ...): test worlds.
 _TEST_WORLD = re.compile(r"env[123](_v\d+)?")
 

@@ -1,7 +1,8 @@
 # MC: scripted manual control (baselines.mc.policy.ManualControlPolicy; docs/ASSUMPTIONS.md "Baselines").
 # Plans a coverage route from the ground-truth plan and drives it n_laps times at a constant speed.
 # Defaults from the paper's own operator (Table 4: 0.109 / 0.097 / 0.066 m/s, mean 0.09 m/s;
-# 1.14 / 0.50 / 0.72 m of path per m^2): one closed lap (docs/ASSUMPTIONS.md "MC: speed and laps"),
+# 1.14 / 0.50 / 0.72 m of path per m^2): one lap, closed unless the world's calibration opens it
+# (docs/ASSUMPTIONS.md "MC: speed and laps", "Worlds v3"),
 # its length per world set by the world's coverage calibration (conf/env/envK.yaml).
 _target_: baselines.mc.policy.ManualControlPolicy
 name: mc

@@ -16,4 +16,4 @@ calibration:
   mc_view_range_m: 2.0        # MC's coverage.view_range_m when that is null
   mc_target_coverage: 0.995   # MC's coverage.target_coverage when null
   mc_return_to_start: false   # MC's coverage.return_to_start when null: a serpentine has no
-                              # loop, and driving back doubles the lap (34 m, 386 s; out of band)
+                              # loop, and driving back doubles the lap (33-34 m, 373-386 s: out of band)
