@@ -1,5 +1,5 @@
-"""Graph SLAM in a layout of identical lanes (the serpentine Env-1 candidate of issue #18, Env-1
-v3 but for its cabinets): the loop search's window of a few pose standard deviations keeps the
+"""Graph SLAM in a layout of identical lanes (the serpentine Env-1 candidate of issue #18: Env-1
+v3 with two cabinets): the loop search's window of a few pose standard deviations keeps the
 neighbouring lane out, where the fixed 3 m window closed loops one lane (1 m) off."""
 
 from __future__ import annotations

@@ -113,8 +113,7 @@ def test_explorable_mask_counts_the_interior() -> None:
     mask = explorable_mask(world)
     free = mask & ~world.occupied
     area = free.sum() * world.spec.resolution_m**2
-    furniture = 2 * 0.5 * 0.5  # the two cabinets of env1.json (v3)
-    obstacles = furniture + 3 * 4.4 * 0.1  # and three partitions, 4.4 m inside the outer walls
+    obstacles = 3 * 4.4 * 0.1  # env1.json (v3): three partitions, 4.4 m inside the outer walls
     assert area == pytest.approx(22.0 - obstacles, abs=0.1)
 
 

@@ -13,7 +13,7 @@ seed: 0                   # seeds the start choice (only used when no start is g
 # operator drove (25.0 m, 230 s; 1.14 m/m^2). They travel with the world (World.calibration),
 # where MC reads them; a world without this block keeps MC's defaults (2.5 m, 0.995, closed).
 calibration:
-  mc_view_range_m: 2.0        # MC's coverage.view_range_m when that is null
-  mc_target_coverage: 0.995   # MC's coverage.target_coverage when null
+  mc_view_range_m: 2.5        # MC's coverage.view_range_m when that is null
+  mc_target_coverage: 0.98    # MC's coverage.target_coverage when null
   mc_return_to_start: false   # MC's coverage.return_to_start when null: a serpentine has no
-                              # loop, and driving back doubles the lap (33-34 m, 373-386 s: out of band)
+                              # loop, and driving back doubles the lap (34 m, 382 s: out of band)
