@@ -596,7 +596,7 @@ def _built(add: Add) -> None:
     for ovs, needle, kind in [
         (("env=generated", "env.area_m2=1e9"), "env.area_m2: must lie in [20.0, 150.0]", SILENT),
         (("env.start=abc",), "start: expected a list of numbers", TRACE),
-        (("env.start=[0,0,0]",), "inside a wall", SILENT),
+        (("env.start=[2,1,0]",), "inside a wall", SILENT),
         (("sim.collision_rule=nope",), "sim.collision_rule", SILENT),
         (("env_class=os.system",), "env_class: cannot import os.system", CODE),
         (("agent=ddpg_bee", "agent.obs.n_scan=7"), "net.n_scan: trained on 180", TRACE),
