@@ -59,13 +59,17 @@ def plot_world(world: World, path: str | Path, dpi: int = 110) -> Path:
     return out
 
 
+#: The built-in worlds pictured in ``docs/figures``: the paper's three and their earlier layouts.
+FIGURE_WORLDS = ("env1", "env2", "env3", "env1_v1", "env2_v1", "env3_v1", "env1_v2")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Write the PNGs of the built-in worlds."""
     from eeslam.world.load import plan_world
 
     args = sys.argv[1:] if argv is None else argv
     out_dir = Path(args[0]) if args else Path("docs/figures")
-    for name in ("env1", "env2", "env3", "env1_v1", "env2_v1", "env3_v1", "env1_v2"):
+    for name in FIGURE_WORLDS:
         plot_world(plan_world(name), out_dir / f"{name}.png")
     return 0
 

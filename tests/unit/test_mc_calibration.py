@@ -52,8 +52,9 @@ def _ends_at_start(policy: ManualControlPolicy) -> bool:
 
 def test_env1s_lap_is_open_unless_the_command_line_closes_it() -> None:
     """Env-1 v3 is a serpentine without a loop: its calibration makes MC's one lap open."""
-    assert not _planned("env=env1").coverage_cfg.return_to_start
-    assert not _ends_at_start(_planned("env=env1"))
+    env1 = _planned("env=env1")
+    assert not env1.coverage_cfg.return_to_start
+    assert not _ends_at_start(env1)
     assert _ends_at_start(_planned("env=env1", "agent.coverage.return_to_start=true"))
     assert _ends_at_start(_planned("env=env2"))                 # no such key: closed, the default
     with pytest.raises(EeslamInputError) as err:               # a second lap needs a closed one

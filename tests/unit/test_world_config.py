@@ -12,7 +12,7 @@ from omegaconf import OmegaConf
 from eeslam.errors import EeslamInputError
 from eeslam.factory import build_world
 from eeslam.paths import REPO_ROOT, shared_data_path
-from eeslam.world.figures import plot_world
+from eeslam.world.figures import FIGURE_WORLDS, plot_world
 from eeslam.world.load import plan_world
 
 CONF = REPO_ROOT / "eeslam" / "conf"
@@ -56,7 +56,7 @@ def test_plot_world_writes_a_png(tmp_path: Path) -> None:
 
 
 def test_shipped_figures_exist() -> None:
-    for name in ("env1", "env2", "env3", "env1_v1", "env2_v1", "env3_v1", "env1_v2"):
+    for name in FIGURE_WORLDS:
         assert (REPO_ROOT / "docs" / "figures" / f"{name}.png").stat().st_size > 5000
 
 
