@@ -11,7 +11,8 @@ One control period of :meth:`Simulator.step`:
    the nearest obstacle along any beam, noise-free, is closer than ``collision_min_range_m``.
 
 :class:`BatchSimulator` steps many robots with one batched ray cast; its results are identical
-to stepping each :class:`Simulator` on its own.
+to stepping each :class:`Simulator` on its own (:func:`step_batch` casts each robot in its own
+world).
 """
 
 from __future__ import annotations
@@ -210,15 +211,24 @@ class Simulator:
 
 
 def step_batch(sims: Sequence[Simulator], actions: np.ndarray) -> list[SimStep]:
-    """Step several simulators of the same world with one batched ray cast.
+    """Step several simulators with one batched ray cast per world.
 
     ``actions`` is ``(N, 2)``; results equal ``[s.step(a) for s, a in zip(sims, actions)]``.
+    The simulators may be in different worlds (training envs that draw a new plan every
+    episode): the robots that share a cast grid are cast together, each in its own world.
     """
     if len(sims) == 0:
         return []
     poses = np.stack([s.advance(a) for s, a in zip(sims, np.asarray(actions), strict=True)])
-    first = sims[0]
-    raw = cast_rays(first.grid, poses, first.angles_rad, first.cfg.range_max_m)
+    groups: dict[tuple[int, SimConfig], list[int]] = {}     # the beams follow from the config
+    for i, s in enumerate(sims):
+        groups.setdefault((id(s.grid), s.cfg), []).append(i)
+    raw: list[np.ndarray] = [np.empty(0)] * len(sims)
+    for idx in groups.values():
+        first = sims[idx[0]]
+        cast = cast_rays(first.grid, poses[idx], first.angles_rad, first.cfg.range_max_m)
+        for row, i in enumerate(idx):
+            raw[i] = cast[row]
     return [s.finish(raw[i]) for i, s in enumerate(sims)]
 
 

@@ -11,7 +11,13 @@ from omegaconf import OmegaConf
 
 from eeslam.errors import EeslamInputError
 from eeslam.geometry import se2_compose
-from eeslam.sim.simulator import BatchSimulator, SimConfig, Simulator, footprint_collides
+from eeslam.sim.simulator import (
+    BatchSimulator,
+    SimConfig,
+    Simulator,
+    footprint_collides,
+    step_batch,
+)
 from eeslam.sim.testing import box_room_world, l_room_world
 from eeslam.types import Pose2D
 
@@ -107,3 +113,24 @@ def test_a_wall_nearer_than_the_minimum_range_is_marked_too_close() -> None:
     assert np.isposinf(st.scan.ranges_m[0]) and st.scan.too_close is not None
     assert st.scan.too_close[0] and not st.scan.too_close[90]
     assert np.isfinite(st.scan.ranges_m[90])
+
+
+def test_batch_of_robots_in_different_worlds_casts_each_in_its_own() -> None:
+    # training envs that draw a new plan every episode step together: before the fix every
+    # robot's scan was cast in the first robot's world
+    worlds = [box_room_world(4.0, 3.0), l_room_world(), box_room_world(4.0, 3.0)]
+    cfg = SimConfig()
+    starts = [Pose2D(1.0, 1.0, 0.0), Pose2D(1.0, 1.0, 0.5), Pose2D(3.0, 2.0, -2.0)]
+    singles = [Simulator(w, cfg) for w in worlds]
+    batch = [Simulator(w, cfg) for w in worlds]
+    for i, p in enumerate(starts):
+        singles[i].reset(p, np.random.default_rng(i))
+        batch[i].reset(p, np.random.default_rng(i))
+    acts = np.random.default_rng(4).uniform([0, -1], [1, 1], size=(10, 3, 2))
+    for a in acts:
+        got = step_batch(batch, a)
+        for i, s in enumerate(singles):
+            want = s.step(a[i])
+            assert np.array_equal(got[i].scan.ranges_m, want.scan.ranges_m)
+            assert got[i].collided == want.collided and got[i].pose_true == want.pose_true
+    assert not np.array_equal(got[0].scan.ranges_m, got[1].scan.ranges_m)

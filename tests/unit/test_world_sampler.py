@@ -8,6 +8,7 @@ import pytest
 from eeslam.env.active_slam_env import ActiveSlamEnv
 from eeslam.env.vector import BatchActiveSlamEnv
 from eeslam.errors import EeslamInputError
+from eeslam.sim.simulator import Simulator
 from eeslam.world.generate import generated_world
 from eeslam.world.sampler import TRAIN_SEED_LIMIT, PlanSampler, plan_sampler
 
@@ -59,6 +60,30 @@ def test_each_reset_of_the_env_draws_its_world(fixed) -> None:  # type: ignore[n
     for _ in range(6):                                # the autoreset draws new worlds too
         batch.step(np.tile(np.array([0.3, 0.2], np.float32), (2, 1)))
     assert all(e.world.name.startswith("gen_a") for e in batch.envs)
+
+
+def test_every_env_of_a_batch_scans_its_own_world(fixed) -> None:  # type: ignore[no-untyped-def]
+    # the batched ray cast once used the first env's world for every robot
+    from eeslam.sim.lidar import cast_rays
+    from eeslam.sim.simulator import SimConfig
+
+    sampler = PlanSampler(None, fixed_share=0.0, area_m2=(20.0, 30.0))
+    batch = BatchActiveSlamEnv(3, fixed, SimConfig(range_noise_std_m=0.0), world_sampler=sampler,
+                               random_start_clearance_m=0.3, max_episode_steps=50)
+    batch.reset(seed=[5, 6, 7])
+    assert len({e.world.name for e in batch.envs}) == 3
+    for _ in range(4):
+        batch.step(np.tile(np.array([0.4, 0.3], np.float32), (3, 1)))
+        for e in batch.envs:
+            st = e._last
+            assert st is not None
+            own = Simulator(e.world, e.sim_cfg)     # a fresh cast grid of the env's own world
+            p = st.pose_true
+            want = cast_rays(own.grid, np.array([p.x_m, p.y_m, p.yaw_rad]), own.angles_rad,
+                             e.sim_cfg.range_max_m)[0]
+            got = st.scan.ranges_m
+            close = np.isfinite(want) & (want >= e.sim_cfg.range_min_m)
+            assert np.allclose(got[close], want[close])
 
 
 def test_the_training_config_builds_envs_that_draw_their_worlds() -> None:
