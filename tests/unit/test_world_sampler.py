@@ -8,7 +8,8 @@ import pytest
 from eeslam.env.active_slam_env import ActiveSlamEnv
 from eeslam.env.vector import BatchActiveSlamEnv
 from eeslam.errors import EeslamInputError
-from eeslam.sim.simulator import Simulator
+from eeslam.sim.lidar import cast_rays
+from eeslam.sim.simulator import SimConfig, Simulator
 from eeslam.world.generate import generated_world
 from eeslam.world.sampler import TRAIN_SEED_LIMIT, PlanSampler, plan_sampler
 
@@ -64,9 +65,6 @@ def test_each_reset_of_the_env_draws_its_world(fixed) -> None:  # type: ignore[n
 
 def test_every_env_of_a_batch_scans_its_own_world(fixed) -> None:  # type: ignore[no-untyped-def]
     # the batched ray cast once used the first env's world for every robot
-    from eeslam.sim.lidar import cast_rays
-    from eeslam.sim.simulator import SimConfig
-
     sampler = PlanSampler(None, fixed_share=0.0, area_m2=(20.0, 30.0))
     batch = BatchActiveSlamEnv(3, fixed, SimConfig(range_noise_std_m=0.0), world_sampler=sampler,
                                random_start_clearance_m=0.3, max_episode_steps=50)
