@@ -122,7 +122,8 @@ class SameStepBatch(VectorEnv):  # type: ignore[type-arg]
 
 
 class BatchActiveSlamEnv(SameStepBatch):
-    """``num_envs`` robots in the same world (each with its own SLAM and reward copy).
+    """``num_envs`` robots in ``world`` (each with its own SLAM and reward copy; with a
+    ``world_sampler`` each env draws its own world per episode and is scanned in it).
 
     Parameters are those of :class:`ActiveSlamEnv`; ``slam`` and ``reward`` are prototypes that
     are deep-copied for every sub-environment.

@@ -223,12 +223,11 @@ def step_batch(sims: Sequence[Simulator], actions: np.ndarray) -> list[SimStep]:
     groups: dict[tuple[int, SimConfig], list[int]] = {}     # the beams follow from the config
     for i, s in enumerate(sims):
         groups.setdefault((id(s.grid), s.cfg), []).append(i)
-    raw: list[np.ndarray] = [np.empty(0)] * len(sims)
+    raw: dict[int, np.ndarray] = {}
     for idx in groups.values():
         first = sims[idx[0]]
-        cast = cast_rays(first.grid, poses[idx], first.angles_rad, first.cfg.range_max_m)
-        for row, i in enumerate(idx):
-            raw[i] = cast[row]
+        raw.update(zip(idx, cast_rays(first.grid, poses[idx], first.angles_rad,
+                                      first.cfg.range_max_m), strict=True))
     return [s.finish(raw[i]) for i, s in enumerate(sims)]
 
 
