@@ -8,7 +8,10 @@ validation world (reset seeds ``first_seed …``, at least ``--clearance-m`` fro
 same poses for every policy) with :func:`eeslam.training.evaluate.evaluate` and prints one
 Markdown row per policy: mean completeness with its standard error, collisions, the score
 ``completeness − eval_collision_penalty × collision share`` and the per-world means. Env-1/2/3
-are refused as validation worlds, as in training.
+are refused as validation worlds, as in training. ``--epsilon E`` acts ε-greedily (a uniformly
+random action with probability E, from a stream seeded by ``first_seed``: the same draws for
+every policy), as the DDS agent does with ``agent.epsilon=E``, to choose that setting on the
+validation worlds.
 """
 
 from __future__ import annotations
@@ -27,8 +30,23 @@ from eeslam.cli.argtypes import OneLineParser
 from eeslam.errors import EeslamInputError
 
 
+class _EpsilonGreedy:
+    """``algo`` acting ε-greedily with a fixed ε (what :func:`evaluate` calls)."""
+
+    def __init__(self, algo: D3qn, epsilon: float, rng: np.random.Generator) -> None:
+        self.algo, self.epsilon, self.rng = algo, float(epsilon), rng
+
+    def act(self, obs: dict[str, np.ndarray], explore: bool, global_step: int) -> np.ndarray:
+        del explore, global_step
+        a = self.algo.greedy(self.algo._state(obs))
+        rand = self.rng.random(a.shape[0]) < self.epsilon
+        a = np.where(rand, self.rng.integers(0, self.algo.table.shape[0], a.shape[0]), a)
+        return self.algo.table[a]  # type: ignore[no-any-return]
+
+
 def revalidate(policies: Sequence[Path], starts: int = 8, clearance_m: float = 0.3,
-               first_seed: int = 1000, overrides: Sequence[str] = ()) -> list[dict[str, Any]]:
+               first_seed: int = 1000, overrides: Sequence[str] = (),
+               epsilon: float = 0.0) -> list[dict[str, Any]]:
     """One summary dict per policy file (see the module docstring)."""
     import torch
 
@@ -51,11 +69,13 @@ def revalidate(policies: Sequence[Path], starts: int = 8, clearance_m: float = 0
             learners[key] = D3qn(config_of(algo_node)[0], mc, sim.v_max_m_s, sim.w_max_rad_s, 0)
         algo = learners[key]
         algo.q.load_state_dict(net.state_dict())
-        rows = evaluate(algo, envs, knobs.eval_collision_penalty, seeds)
+        actor: Any = algo if epsilon == 0.0 else _EpsilonGreedy(
+            algo, epsilon, np.random.default_rng(np.random.SeedSequence([first_seed, 0xE5])))
+        rows = evaluate(actor, envs, knobs.eval_collision_penalty, seeds)
         runs, total = rows[:-1], rows[-1]
         comp = np.array([r["completeness"] for r in runs], dtype=float)
         out.append({
-            "policy": str(path), "episodes": len(runs),
+            "policy": str(path), "epsilon": epsilon, "episodes": len(runs),
             "completeness": float(comp.mean()),
             "completeness_se": float(comp.std(ddof=1) / math.sqrt(len(comp))) if len(comp) > 1
             else math.nan,
@@ -79,20 +99,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--clearance-m", type=float, default=0.3,
                    help="a start's distance from obstacles (default 0.3 m, as in training)")
     p.add_argument("--first-seed", type=int, default=1000, help="first reset seed (default 1000)")
+    p.add_argument("--epsilon", type=float, default=0.0,
+                   help="probability of a random action (default 0: greedy)")
     args = p.parse_args(argv)
-    if args.starts < 1 or not args.clearance_m > 0.0:
-        print(f"{p.prog}: error: --starts must be >= 1 and --clearance-m > 0", file=sys.stderr)
+    if args.starts < 1 or not args.clearance_m > 0.0 or not 0.0 <= args.epsilon <= 1.0:
+        print(f"{p.prog}: error: --starts must be >= 1, --clearance-m > 0 and --epsilon in "
+              "[0, 1]", file=sys.stderr)
         return 2
     try:
-        results = revalidate(args.policies, args.starts, args.clearance_m, args.first_seed)
+        results = revalidate(args.policies, args.starts, args.clearance_m, args.first_seed,
+                             epsilon=args.epsilon)
     except EeslamInputError as exc:
         print(f"{p.prog}: error: {exc}", file=sys.stderr)
         return 2
-    print("| policy | episodes | completeness (± s.e.) | collided | score | per world "
-          "(completeness / collided) |\n|---|---|---|---|---|---|")
+    print("| policy | ε | episodes | completeness (± s.e.) | collided | score | per world "
+          "(completeness / collided) |\n|---|---|---|---|---|---|---|")
     for r in results:
         worlds = ", ".join(f"{n} {c:.2f} / {k}" for n, (c, k) in r["worlds"].items())
-        print(f"| {r['policy']} | {r['episodes']} | {r['completeness']:.3f} ± "
+        print(f"| {r['policy']} | {r['epsilon']:g} | {r['episodes']} | {r['completeness']:.3f} ± "
               f"{r['completeness_se']:.3f} | {r['collided']} | {r['score']:.3f} | {worlds} |")
     return 0
 

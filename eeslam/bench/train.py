@@ -11,12 +11,19 @@ of its training config, with :func:`~eeslam.training.harness.train_run`:
   stepped in a forked process while the learner updates);
 * ``env_only_steps_per_s``: the batched envs under random actions, no learning (the ceiling);
 * ``*_loop``: the same runs' rate between checkpoints (the summary's ``loop_env_steps_per_s``:
-  the final checkpoint, which writes the whole prefilled replay, left out). A short run pays
+  the final checkpoint, which writes the whole prefilled replay, left out). A measurement pays
   that write and the first reset once; a long run pays a checkpoint every
   ``checkpoint_every_steps``, so the ``_loop`` figure is the one a long run sees between them.
+  Each figure is over ``env_steps`` = 16,000 env steps (1,000 vector steps of 16): the fixed
+  costs, ≈ 10 % of the 3,000-step calls before 2026-12-25 for D3QN, weigh 5× less, still more
+  than the one checkpoint per 10⁵ steps of a training run.
 
 Every learner starts with its replay already holding ``buffer_size`` (capped at 10^5 here)
 transitions, as late in a long run: sampling from a near-empty buffer flatters it.
+
+Each figure is the median of ``repeats`` (3) rounds of the three measurements, interleaved, so
+that a host whose speed drifts within minutes moves the harness and the reference together;
+every round's figures are kept in ``runs_steps_per_s``.
 
 ``speedup_vs_reference`` = ``train_steps_per_s / reference_steps_per_s``; ``meets_target``
 compares with the issue's targets (DDPG ≥ 1,200, D3QN ≥ 2,000 env steps/s on this 2-core CPU),
@@ -112,18 +119,26 @@ def _env_only(agent: str, seconds: float) -> float:
     return steps / (time.perf_counter() - t)
 
 
-def run(out: Path | None = None, env_steps: int = 3000, reference_env_steps: int = 800,
-        env_seconds: float = 3.0) -> dict[str, Any]:
+def run(out: Path | None = None, env_steps: int = 16_000, reference_env_steps: int = 800,
+        env_seconds: float = 3.0, repeats: int = 3) -> dict[str, Any]:
     """Measure both agents and write ``results/bench/train.json``; returns the dict."""
     torch.set_num_threads(1)
     load0 = os.getloadavg()[0]
     result: dict[str, Any] = {"area": "train", "torch_threads": 1, "cpu_count": os.cpu_count(),
-                              "env": "env2"}
+                              "env": "env2", "repeats": int(repeats)}
     for agent in ("ddpg_bee", "d3qn_dopt"):
         _, knobs, _, _ = _setup(agent)
-        ours, ours_loop = _measure(agent, None, None, env_steps)
-        worker, worker_loop = _measure(agent, None, None, env_steps, "worker")
-        ref, _ = _measure(agent, 1, 1.0, reference_env_steps)
+        runs: dict[str, list[float]] = {k: [] for k in ("inline", "inline_loop", "worker",
+                                                        "worker_loop", "reference")}
+        for _ in range(max(int(repeats), 1)):   # interleaved: each repeat sees the same host
+            for key, collector in (("inline", "inline"), ("worker", "worker")):
+                rate, loop = _measure(agent, None, None, env_steps, collector)
+                runs[key].append(round(rate, 1))
+                runs[f"{key}_loop"].append(round(loop, 1))
+            runs["reference"].append(round(_measure(agent, 1, 1.0, reference_env_steps)[0], 1))
+        ours, ours_loop, worker, worker_loop, ref = (
+            float(np.median(runs[k])) for k in ("inline", "inline_loop", "worker", "worker_loop",
+                                                "reference"))
         result[agent] = {
             "num_envs": knobs.num_envs, "updates_per_env_step": knobs.updates_per_env_step,
             "shipped_collector": knobs.collector,
@@ -139,6 +154,7 @@ def run(out: Path | None = None, env_steps: int = 3000, reference_env_steps: int
             "meets_target": max(ours, worker) >= TARGETS[agent],
             "meets_target_loop": max(ours_loop, worker_loop) >= TARGETS[agent],
             "hours_for_6e6_steps": round(6e6 / max(ours, worker) / 3600, 2),
+            "runs_steps_per_s": runs,
         }
     result["reference"] = ("CleanRL's loop: one env, one gradient update per env step, same "
                            "networks, settings and harness")

@@ -254,6 +254,18 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     overrides = _overrides()
     out_dir = run_dir_of(cfg)
     resuming = check_resume(cfg, out_dir, knobs)
+    envs = build_envs(ecfg, knobs)            # all that can refuse the config comes first,
+    eval_envs = build_eval_envs(ecfg, knobs)  # so a refused run leaves the folder as it was
+    if knobs.collector == "worker":
+        from eeslam.training.collector import WorkerEnvs
+
+        envs = WorkerEnvs(envs)               # forked before torch builds the networks
+    try:
+        algo = algorithm_builder(cfg)(algo_node, knobs=knobs, envs=envs, seed=int(cfg.seed),
+                                      device=device_of(knobs))
+    except BaseException:
+        envs.close()
+        raise
     out_dir.mkdir(parents=True, exist_ok=True)
     if not resuming:
         for stale in ("train_log.csv", "eval_log.csv", "policy_best.pt", "policy_last.pt"):
@@ -261,14 +273,6 @@ def train(cfg: DictConfig) -> dict[str, Any]:
         shutil.rmtree(out_dir / "tb", ignore_errors=True)
     atomic_write_text(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
     commits = record_provenance(out_dir, resuming, overrides)
-    envs = build_envs(ecfg, knobs)
-    if knobs.collector == "worker":
-        from eeslam.training.collector import WorkerEnvs
-
-        envs = WorkerEnvs(envs)
-    eval_envs = build_eval_envs(ecfg, knobs)
-    algo = algorithm_builder(cfg)(algo_node, knobs=knobs, envs=envs, seed=int(cfg.seed),
-                   device=device_of(knobs))
     try:
         summary = train_run(envs, algo, knobs, out_dir, int(cfg.seed), eval_envs)
     finally:

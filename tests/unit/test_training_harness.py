@@ -309,3 +309,17 @@ def test_a_resume_under_other_code_is_logged_and_recorded(tmp_path: Path, monkey
     assert training_run.record_provenance(tmp_path, False, []) == ["bbb"]  # a fresh start
     (tmp_path / training_run.PROVENANCE).unlink()      # a run from before the record
     assert training_run.record_provenance(tmp_path, True, []) == ["unknown", "bbb"]
+
+
+def test_a_run_refused_while_building_leaves_its_folder_as_it_was(tmp_path: Path) -> None:
+    from eeslam.factory import compose_config
+    from eeslam.training.run import train
+
+    run_dir = tmp_path / "run"
+    cfg = compose_config([
+        "agent=d3qn_dopt", f"run_dir={run_dir}", "agent.train.num_envs=1",
+        "agent.train.collector=worker", "agent.train.progress=false", "validation_worlds=[]",
+        "agent.train.d3qn.model.n_scan=7"], "train")           # 7 does not divide 180 beams
+    with pytest.raises(EeslamInputError, match="n_scan"):
+        train(cfg)
+    assert not run_dir.exists()
