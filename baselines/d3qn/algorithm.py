@@ -65,6 +65,14 @@ def config_of(node: dict[str, Any]) -> tuple[D3qnConfig, D3QNModelConfig]:
     return D3qnConfig(**d), D3QNModelConfig.from_dict(model)
 
 
+def epsilon_greedy(greedy: np.ndarray, epsilon: float, n_actions: int,
+                   rng: np.random.Generator) -> np.ndarray:
+    """``greedy`` action indices with each replaced, with probability ``epsilon``, by a uniform
+    one (draws: one uniform per env, then one index per env)."""
+    rand = rng.random(greedy.shape[0]) < epsilon
+    return np.where(rand, rng.integers(0, n_actions, greedy.shape[0]), greedy)
+
+
 class D3qn:
     """The :class:`~eeslam.training.algorithm.Algorithm` of DDS."""
 
@@ -101,13 +109,17 @@ class D3qn:
         return q.argmax(dim=1).cpu().numpy()
 
     def act(self, obs: dict[str, np.ndarray], explore: bool, global_step: int) -> np.ndarray:
-        s = self._state(obs)
-        a = self.greedy(s)
+        a = self.greedy(self._state(obs))
         if explore:
-            rand = self.rng.random(a.shape[0]) < self.epsilon(global_step)
-            a = np.where(rand, self.rng.integers(0, self.table.shape[0], a.shape[0]), a)
+            a = epsilon_greedy(a, self.epsilon(global_step), self.table.shape[0], self.rng)
         self._last_idx = a.astype(np.int64)
         return self.table[a]
+
+    def act_epsilon(self, obs: dict[str, np.ndarray], epsilon: float,
+                    rng: np.random.Generator) -> np.ndarray:
+        """Actions with a fixed ``epsilon`` from ``rng`` (evaluation; nothing is stored)."""
+        return self.table[epsilon_greedy(self.greedy(self._state(obs)), epsilon,
+                                         self.table.shape[0], rng)]  # type: ignore[no-any-return]
 
     def warmup_act(self, n: int) -> np.ndarray:
         a = self.rng.integers(0, self.table.shape[0], n)

@@ -38,10 +38,7 @@ class _EpsilonGreedy:
 
     def act(self, obs: dict[str, np.ndarray], explore: bool, global_step: int) -> np.ndarray:
         del explore, global_step
-        a = self.algo.greedy(self.algo._state(obs))
-        rand = self.rng.random(a.shape[0]) < self.epsilon
-        a = np.where(rand, self.rng.integers(0, self.algo.table.shape[0], a.shape[0]), a)
-        return self.algo.table[a]  # type: ignore[no-any-return]
+        return self.algo.act_epsilon(obs, self.epsilon, self.rng)
 
 
 def revalidate(policies: Sequence[Path], starts: int = 8, clearance_m: float = 0.3,

@@ -93,10 +93,10 @@ def test_revalidation_runs_every_policy_from_the_same_random_starts(tmp_path: Pa
     assert set(first["worlds"]) == {"tb3_world", "tb3_house", "tb3_dqn_stage4", "houseexpo_1451"}
     other = revalidate([shipped], starts=1, first_seed=1001)[0]
     assert other["completeness"] != first["completeness"]     # another seed, other starts
-    random, random_again = (revalidate([shipped], starts=1, first_seed=1000, epsilon=1.0)[0]
-                            for _ in range(2))
-    assert random == random_again and random["epsilon"] == 1.0  # a seeded ε stream
-    assert random["worlds"] != first["worlds"]                 # ... that changes what it does
+    noisy, noisy_again = (revalidate([shipped], starts=1, first_seed=1000, epsilon=1.0)[0]
+                          for _ in range(2))
+    assert noisy == noisy_again and noisy["epsilon"] == 1.0    # a seeded ε stream
+    assert noisy["worlds"] != first["worlds"]                  # ... that changes what it does
     bad = tmp_path / "policy.pt"
     bad.write_bytes(b"not a checkpoint")
     assert main([str(bad), "--starts", "1"]) == 2
