@@ -66,9 +66,9 @@ def revalidate(policies: Sequence[Path], starts: int = 8, clearance_m: float = 0
             learners[key] = D3qn(config_of(algo_node)[0], mc, sim.v_max_m_s, sim.w_max_rad_s, 0)
         algo = learners[key]
         algo.q.load_state_dict(net.state_dict())
-        actor: Any = algo if epsilon == 0.0 else _EpsilonGreedy(
-            algo, epsilon, np.random.default_rng(np.random.SeedSequence([first_seed, 0xE5])))
-        rows = evaluate(actor, envs, knobs.eval_collision_penalty, seeds)
+        actor = _EpsilonGreedy(algo, epsilon, np.random.default_rng(  # ε = 0: greedy
+            np.random.SeedSequence([first_seed, 0xE5])))
+        rows = evaluate(actor, envs, knobs.eval_collision_penalty, seeds)  # type: ignore[arg-type]
         runs, total = rows[:-1], rows[-1]
         comp = np.array([r["completeness"] for r in runs], dtype=float)
         out.append({

@@ -263,17 +263,13 @@ def train(cfg: DictConfig) -> dict[str, Any]:
     try:
         algo = algorithm_builder(cfg)(algo_node, knobs=knobs, envs=envs, seed=int(cfg.seed),
                                       device=device_of(knobs))
-    except BaseException:
-        envs.close()
-        raise
-    out_dir.mkdir(parents=True, exist_ok=True)
-    if not resuming:
-        for stale in ("train_log.csv", "eval_log.csv", "policy_best.pt", "policy_last.pt"):
-            (out_dir / stale).unlink(missing_ok=True)
-        shutil.rmtree(out_dir / "tb", ignore_errors=True)
-    atomic_write_text(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
-    commits = record_provenance(out_dir, resuming, overrides)
-    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        if not resuming:
+            for stale in ("train_log.csv", "eval_log.csv", "policy_best.pt", "policy_last.pt"):
+                (out_dir / stale).unlink(missing_ok=True)
+            shutil.rmtree(out_dir / "tb", ignore_errors=True)
+        atomic_write_text(out_dir / "config.yaml", OmegaConf.to_yaml(cfg, resolve=True))
+        commits = record_provenance(out_dir, resuming, overrides)
         summary = train_run(envs, algo, knobs, out_dir, int(cfg.seed), eval_envs)
     finally:
         envs.close()
